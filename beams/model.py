@@ -198,12 +198,12 @@ class StickModel:
 
     def modes(
         self, n: int = 10, axial_acceleration: float = 0.0,
-        thrust_station: float | None = None,
+        thrust_station: float | None = None, stations=(),
     ) -> Modes:
         """Lowest ``n`` modes (rigid-body modes first). See :func:`beams.modes.solve_modes`."""
         from beams.modes import solve_modes
 
-        return solve_modes(self, n, axial_acceleration, thrust_station)
+        return solve_modes(self, n, axial_acceleration, thrust_station, stations)
 
     def mass_properties(self) -> MassProperties:
         """Total mass, CG station and pitch inertia about the CG."""
@@ -212,12 +212,12 @@ class StickModel:
         return mass_properties(self)
 
     def static(self, forces=(), moments=(), distributed=None, axial_acceleration: float = 0.0,
-               thrust_station: float | None = None) -> StaticResponse:
+               thrust_station: float | None = None, stations=()) -> StaticResponse:
         """Static response to lateral loads. See :func:`beams.static.solve_static`."""
         from beams.static import solve_static
 
         return solve_static(self, forces, moments, distributed, axial_acceleration,
-                            thrust_station)
+                            thrust_station, stations)
 
 
 def check_station(model: StickModel, field_name: str, x: float) -> float:

@@ -242,7 +242,7 @@ class Modes:
 
 def solve_modes(
     model: StickModel, n: int, axial_acceleration: float = 0.0,
-    thrust_station: float | None = None,
+    thrust_station: float | None = None, stations=(),
 ) -> Modes:
     """Lowest ``n`` modes of ``model`` (rigid-body modes included and first).
 
@@ -255,6 +255,8 @@ def solve_modes(
     thrust_station : station of the axial reaction. On a supported model (no rigid-body
         modes) a fixed-direction reaction there (default: the aft end); on a free model
         the follower thrust at the engine gimbal (required).
+    stations : extra mesh nodes (e.g. the stations of the loads a transient applies;
+        :meth:`StickModel.static` with the same loads and ``stations`` meshes alike).
 
     Raises
     ------
@@ -269,9 +271,9 @@ def solve_modes(
     a = float(axial_acceleration)
     if not np.isfinite(a):
         raise InputError("axial_acceleration", axial_acceleration, "must be finite")
-    extra: tuple[float, ...] = ()
+    extra = tuple(check_station(model, "mesh station", x) for x in stations)
     if thrust_station is not None:
-        extra = (check_station(model, "thrust_station", thrust_station),)
+        extra = (check_station(model, "thrust_station", thrust_station),) + extra
     asm = assemble_model(model, extra)
     rigid = surviving_rigid_modes(asm.rigid_body, asm.supports)
     r = rigid.shape[1]

@@ -7,10 +7,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from beams import element
 from beams.assembly import assemble_model
 from beams.attachments import finite
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
+from beams.loading import checked, load_vectors
 from fem import static_solve, surviving_rigid_modes
 from fem.errors import InputError
 
@@ -33,6 +33,8 @@ class StaticResponse:
     lateral_acceleration : (n_nodes,) inertia-relief lateral acceleration of each node
         (m/s^2; zero for a supported model)
     pitch_acceleration : inertia-relief pitch acceleration (rad/s^2)
+    vector : (n_dof,) the full displacement vector (slosh DOFs included; DOF order of the
+        mesh, as ``Modes.dofs``)
     """
 
     x: np.ndarray
@@ -43,6 +45,7 @@ class StaticResponse:
     shear: np.ndarray
     lateral_acceleration: np.ndarray
     pitch_acceleration: float
+    vector: np.ndarray
 
     moment_convention = MOMENT_CONVENTION
     shear_convention = SHEAR_CONVENTION
@@ -78,6 +81,7 @@ def solve_static(
     distributed=None,
     axial_acceleration: float = 0.0,
     thrust_station: float | None = None,
+    stations=(),
 ) -> StaticResponse:
     """Static response to lateral loads.
 
@@ -93,6 +97,9 @@ def solve_static(
         outside them.
     axial_acceleration, thrust_station
         Axial condition, as in :meth:`StickModel.modes` (beam-column effect).
+    stations : sequence of float
+        Extra mesh nodes (pass the same ones to :meth:`StickModel.modes` to get modes on
+        the same mesh, as mode-acceleration recovery needs).
 
     A free model (no supports) is solved with inertia relief: the loads are balanced by
     rigid-body accelerations and the deflection is measured from the mean axes.
@@ -100,10 +107,8 @@ def solve_static(
     from beams.model import check_station
     from beams.modes import _axial
 
-    forces = [(check_station(model, "force x", x), finite("force", f)) for x, f in forces]
-    moments = [(check_station(model, "moment x", x), finite("moment", c)) for x, c in moments]
-    q_x, q_v = _distributed(model, distributed)
-    extra = [x for x, _ in forces] + [x for x, _ in moments] + list(q_x)
+    loads = checked(model, forces, moments, distributed)
+    extra = list(loads.stations()) + [check_station(model, "mesh station", x) for x in stations]
     if thrust_station is not None:
         extra.append(check_station(model, "thrust_station", thrust_station))
     asm = assemble_model(model, tuple(extra))
@@ -117,16 +122,7 @@ def solve_static(
         K = K + axial.stiffness
         k_el = k_el + axial.k_element
 
-    F = np.zeros(asm.n_dof)
-    for x, f in forces:
-        F[mesh.dof(x, "u")] += f
-    for x, c in moments:
-        F[mesh.dof(x, "psi")] += c
-    q_nodes = (np.interp(mesh.x, q_x, q_v, left=0.0, right=0.0) if len(q_x)
-               else np.zeros(len(mesh.x)))
-    f_el = element.consistent_load(q_nodes[:-1], q_nodes[1:], mesh.length, asm.phi)
-    np.add.at(F, mesh.element_dofs, f_el)
-
+    F, f_el = load_vectors(asm, loads)
     free = asm.supports.free_dofs(asm.n_dof)
     M = asm.mass
     sol = static_solve(K[free][:, free], F[free], M[free][:, free], rigid[free])
@@ -148,21 +144,6 @@ def solve_static(
         shear=shear,
         lateral_acceleration=acc[u_dofs],
         pitch_acceleration=float(acc[psi_dofs][0]) if rigid.shape[1] else 0.0,
+        vector=X,
     )
 
-
-def _distributed(model, distributed):
-    if distributed is None:
-        return np.zeros(0), np.zeros(0)
-    q_x, q_v = (np.asarray(v, float) for v in distributed)
-    if q_x.ndim != 1 or q_x.shape != q_v.shape or q_x.size < 2:
-        raise InputError("distributed", (q_x.shape, q_v.shape),
-                         "needs matching 1-D arrays (stations, q) of length >= 2")
-    if not (np.all(np.isfinite(q_x)) and np.all(np.isfinite(q_v))):
-        raise InputError("distributed", "non-finite entries", "must be finite")
-    if np.any(np.diff(q_x) <= 0):
-        raise InputError("distributed stations", q_x, "must be strictly increasing")
-    if q_x[0] < model.stations[0] or q_x[-1] > model.stations[-1]:
-        raise InputError("distributed stations", (q_x[0], q_x[-1]),
-                         f"must lie on the beam [{model.stations[0]}, {model.stations[-1]}]")
-    return q_x, q_v

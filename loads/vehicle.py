@@ -97,12 +97,14 @@ class Stage:
 @dataclass(frozen=True)
 class Launcher:
     """Launcher support at station ``x``: lateral (N/m), rotational (N m/rad) and axial
-    (N/m, the longitudinal model's K_0; 0 when the file gives none) stiffness."""
+    (N/m, the longitudinal model's K_0; 0 when the file gives none) stiffness; ``height``
+    of that station above the ground (m; sets the ground-wind profile on the vehicle)."""
 
     x: float
     lateral: float
     rotational: float
     axial: float = 0.0
+    height: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -432,7 +434,8 @@ def _launcher(r: _Reader, t: dict | None) -> Launcher | None:
     return Launcher(x=r.number(t, "x", "launcher"),
                     lateral=r.non_negative(t, "lateral", "launcher", default=0.0),
                     rotational=r.non_negative(t, "rotational", "launcher", default=0.0),
-                    axial=r.non_negative(t, "axial", "launcher", default=0.0))
+                    axial=r.non_negative(t, "axial", "launcher", default=0.0),
+                    height=r.non_negative(t, "height", "launcher", default=0.0))
 
 
 def _longitudinal(r: _Reader, t: dict | None) -> Longitudinal | None:
