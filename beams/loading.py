@@ -68,11 +68,23 @@ def load_vectors(asm: Assembled, loads: LateralLoads) -> tuple[np.ndarray, np.nd
     if loads.distributed is None:
         f_el = np.zeros((len(mesh.length), 4))
     else:
-        q_x, q_v = loads.distributed
-        q_nodes = np.interp(mesh.x, q_x, q_v, left=0.0, right=0.0)
-        f_el = element.consistent_load(q_nodes[:-1], q_nodes[1:], mesh.length, asm.phi)
+        q_start, q_end = element_end_values(mesh.x, *loads.distributed)
+        f_el = element.consistent_load(q_start, q_end, mesh.length, asm.phi)
         np.add.at(F, mesh.element_dofs, f_el)
     return F, f_el
+
+
+def element_end_values(x: np.ndarray, q_x: np.ndarray, q_v: np.ndarray):
+    """Load per length at the start and end of each element ``[x_e, x_e+1]`` for a load
+    linear between ``q_x`` and zero outside: taken from inside the element, so a load
+    that ends at a node stops there instead of ramping down over the next element
+    (the mesh has a node at every ``q_x``)."""
+    a, b = x[:-1], x[1:]
+    tol = 1e-9 * (x[-1] - x[0])  # the mesh's merge tolerance (beams.mesh.MERGE_TOL)
+    inside = (a >= q_x[0] - tol) & (b <= q_x[-1] + tol)
+    q_start = np.where(inside, np.interp(a, q_x, q_v), 0.0)
+    q_end = np.where(inside, np.interp(b, q_x, q_v), 0.0)
+    return q_start, q_end
 
 
 def _distributed(model: StickModel, distributed) -> tuple[np.ndarray, np.ndarray] | None:

@@ -1,0 +1,263 @@
+r"""Launch in a wind: the post-release transient of a missile bent on its launcher
+(seed 001 sec. 5.2, eqs 47-55, Figs. 18-20).
+
+Before release the vehicle stands on its launcher, bent by the steady drag of the wind
+(or swinging in one of its constrained modes, driven by vortex shedding). At release
+the supports vanish: the same structure is free-free, still carrying the wind. The
+initial shape ``X_0`` is expanded in the free-free modes,
+
+.. math:: a_n = \frac{\phi_n^T K X_0}{\omega_n^2} = \phi_n^T M X_0 ,
+
+the strain-energy projection of seed eq 55 (``int [M_0 psi_n' + V_0 (phi_n' - psi_n)]
+dx / (M_n w_n^2)``), which in the discrete model equals the mass projection because
+``K phi_n = w_n^2 M phi_n``. The vehicle is at rest at release (zero momentum: at the
+peak of a constrained-mode swing the velocity is zero too), so ``q_n'(0) = 0``. Each
+mode then follows seed eq 48 in general form, ``q_n'' + 2 zeta w_n q_n' + w_n^2 q_n =
+Q_n`` with the constant drag's modal force, integrated exactly (:func:`fem.solve_modal`),
+and the section loads are recovered by mode acceleration about the free-free
+inertia-relief moment of the drag (:mod:`loads.recovery`).
+
+Modelling choices (after the seed): the axial load is dropped after release (seed:
+"the axial load P does not affect the bending dynamics"), so the free-free modes are
+those of the launcher model without supports and without axial load; before release the
+static shape includes gravity's beam-column effect on the launcher. The slosh springs
+keep their launcher stiffness at the instant of release (the liquid is the same).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from beams.assembly import assemble_model
+from beams.loading import LateralLoads, checked
+from beams.model import StickModel
+from beams.modes import Modes
+from fem import CoarseStepWarning
+from fem.errors import InputError
+from loads.recovery import LoadCase, ModalSystem, TransientLoads, integrate, modal_system
+from loads.vehicle import Vehicle
+from loads.wind import SEED_DRAG_COEFFICIENT, WindLoading, WindProfile, launcher_wind
+
+#: Modal damping after release in the seed's damped case (sec. 5.2.2: b_n = 0.02).
+SEED_DAMPING = 0.02
+
+
+@dataclass(frozen=True)
+class ReleaseStart:
+    """One pre-release state.
+
+    Attributes
+    ----------
+    name : e.g. ``"steady wind"`` or ``"launcher mode 5 (3.79 Hz)"``
+    displacement : (n_dof,) ``X_0`` on the launcher, DOF order of the free-free modes
+    moment, shear : (n_elements, 2) section loads before release
+    wind_after_release : whether the steady drag keeps acting (the drag start) or the
+        start is an oscillation superposed on it (a constrained-mode start)
+    """
+
+    name: str
+    displacement: np.ndarray
+    moment: np.ndarray
+    shear: np.ndarray
+    wind_after_release: bool
+
+
+@dataclass(frozen=True)
+class ReleaseResponse:
+    """Post-release transient of one start, for 1 ... n elastic modes.
+
+    Attributes
+    ----------
+    start : the pre-release state
+    zeta : damping ratio of every elastic mode after release
+    coefficients : (n_elastic,) ``a_n``, initial elastic modal coordinates
+    expansion_moment : (n_elastic, n_elements, 2) ``sum_{n <= N} a_n m_n``: the initial
+        moment from the first N free-free modes (seed Fig. 19's curves)
+    peak_moment, peak_shear : (n_elastic, n_elements, 2) largest |M|, |V| over the
+        transient with the first N elastic modes (seed Fig. 20), mode acceleration
+    loads : the full transient with every elastic mode
+    """
+
+    start: ReleaseStart
+    zeta: float
+    coefficients: np.ndarray
+    expansion_moment: np.ndarray
+    peak_moment: np.ndarray
+    peak_shear: np.ndarray
+    loads: TransientLoads
+
+
+@dataclass(frozen=True)
+class ReleaseStudy:
+    """Launch in a wind: drag start and constrained-mode starts, damped and undamped.
+
+    Attributes
+    ----------
+    wind : the steady wind along the vehicle on its launcher
+    launcher_modes, free_modes : constrained (with gravity) and free-free modes
+    system : the free-free modal system (modal forces, inertia-relief drag moment)
+    responses : ``{(start name, zeta): ReleaseResponse}``
+    duration, dt : transient length and step (s)
+    """
+
+    wind: WindLoading | None
+    launcher_modes: Modes
+    free_modes: Modes
+    system: ModalSystem
+    starts: tuple[ReleaseStart, ...]
+    responses: dict[tuple[str, float], ReleaseResponse]
+    duration: float
+    dt: float
+
+    @property
+    def element_x(self) -> np.ndarray:
+        return self.free_modes.element_x
+
+
+def release_study(vehicle: Vehicle, profile: WindProfile | None = None,
+                  drag_coefficient: float = SEED_DRAG_COEFFICIENT, n_modes: int = 8,
+                  dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
+                  constrained_modes: int = 3, duration: float | None = None,
+                  dt: float | None = None) -> ReleaseStudy:
+    """Post-release loads of ``vehicle`` launched in a steady wind.
+
+    Parameters
+    ----------
+    vehicle : a vehicle with a ``[launcher]``
+    profile : wind profile (default: 60 mph at 10 m, 1/7 power law)
+    drag_coefficient : steady C_D (default the seed's 0.55)
+    n_modes, dampings, constrained_modes, duration, dt : as in :func:`launch_release`
+    """
+    if vehicle.launcher is None:
+        raise InputError("launcher", None, "the vehicle file has no [launcher] table")
+    cfg = vehicle.configuration("launcher")
+    wind = launcher_wind(vehicle, profile, drag_coefficient)
+    drag = checked(cfg.model, distributed=wind.distributed)
+    return launch_release(cfg.model, drag, cfg.axial_acceleration, cfg.thrust_station,
+                          n_modes, dampings, constrained_modes, duration, dt, wind=wind)
+
+
+def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: float = 0.0,
+                   thrust_station: float | None = None, n_modes: int = 8,
+                   dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
+                   constrained_modes: int = 3, duration: float | None = None,
+                   dt: float | None = None, wind: WindLoading | None = None) -> ReleaseStudy:
+    """Release of a supported stick model bent by steady ``loads`` that keep acting.
+
+    Parameters
+    ----------
+    model : the vehicle on its launcher (supports included)
+    loads : the steady lateral loads (the wind's drag)
+    axial_acceleration, thrust_station : axial condition before release (gravity on the
+        launcher; it shapes the pre-release state and the constrained modes only)
+    n_modes : free-free elastic modes kept (slosh and bending, in frequency order)
+    dampings : post-release damping ratios to run (seed: 0 and 0.02)
+    constrained_modes : number of launcher bending modes used as starts, each bent to
+        the amplitude at which its base moment equals the steady-load base moment (the
+        seed recommends a start per constrained mode with appreciable wind-induced
+        amplitude; the response is linear in the start, so scale a mode's results by
+        its real amplitude ratio)
+    duration : transient length (s); default 5 periods of the lowest free-free bending
+        mode, which covers the seed's peaks (within the first cycles)
+    dt : output step (s); default 1/20 of the period of the highest mode kept
+    wind : the wind the loads come from (kept in the result for reports)
+    """
+    if not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
+        raise InputError("n_modes", n_modes, "must be an integer >= 1")
+    if not isinstance(constrained_modes, (int, np.integer)) or constrained_modes < 0:
+        raise InputError("constrained_modes", constrained_modes, "must be an integer >= 0")
+    for z in dampings:
+        if not (np.isfinite(z) and 0 <= z < 1):
+            raise InputError("dampings", dampings, "must be damping ratios in [0, 1)")
+    for name, v in (("duration", duration), ("dt", dt)):
+        if v is not None and not (np.isfinite(v) and v > 0):
+            raise InputError(name, v, "must be finite and > 0")
+    if not (model.clamps or model.springs):
+        raise InputError("model", "free", "must stand on its supports before release")
+    stations = loads.stations()
+    free = model.free()
+    system = modal_system(free, 2 + n_modes, [loads])
+    pre = model.static(loads.forces, loads.moments, loads.distributed, axial_acceleration,
+                       thrust_station, stations=stations)
+    drag = ReleaseStart("steady wind", pre.vector, pre.moment, pre.shear, True)
+    launcher_modes = model.modes(constrained_modes + len(model.slosh) + 2, axial_acceleration,
+                                 thrust_station, stations=stations)
+    for what, x in (("pre-release state", pre.x), ("launcher modes", launcher_modes.x)):
+        if x.shape != system.modes.x.shape or not np.allclose(x, system.modes.x, rtol=0,
+                                                               atol=1e-9 * model.length):
+            raise InputError("thrust_station", thrust_station,
+                             f"adds a node to the {what} that the free-free modes lack")
+    starts = (drag,) + _mode_starts(launcher_modes, constrained_modes, drag)
+    md = system.modes
+    omega = md.omega[system.elastic]
+    bending = omega[[k == "bending" for k in md.kind[system.elastic]]]
+    if duration is None:
+        duration = 5 * 2 * np.pi / (bending[0] if bending.size else omega[0])
+    if dt is None:
+        dt = 2 * np.pi / omega[-1] / 20
+    n_steps = int(np.ceil(duration / dt)) + 1
+    M = assemble_model(free, stations).mass
+    responses = {}
+    for s in starts:
+        g = np.full((1, n_steps), 1.0 if s.wind_after_release else 0.0)
+        case = LoadCase(system.patterns, g, float(dt))
+        for z in dampings:
+            responses[(s.name, float(z))] = release_response(system, M, case, s, float(z))
+    return ReleaseStudy(wind=wind, launcher_modes=launcher_modes, free_modes=md,
+                        system=system, starts=starts, responses=responses,
+                        duration=float(duration), dt=float(dt))
+
+
+def _mode_starts(modes: Modes, count: int, drag: ReleaseStart) -> tuple[ReleaseStart, ...]:
+    """The first ``count`` launcher bending modes, each scaled so that its base moment
+    equals the drag start's (sign: bent the same way as by the drag)."""
+    out = []
+    base_drag = drag.moment[-1, 1]
+    for j in np.flatnonzero(np.array(modes.kind) == "bending")[:count]:
+        base = modes.moment[-1, 1, j]
+        s = base_drag / base
+        out.append(ReleaseStart(
+            f"launcher mode {j + 1} ({modes.frequency[j]:.3g} Hz)", modes.vectors[:, j] * s,
+            modes.moment[:, :, j] * s, modes.shear[:, :, j] * s, False))
+    return tuple(out)
+
+
+def release_response(system: ModalSystem, mass, case: LoadCase, start: ReleaseStart,
+                     zeta: float) -> ReleaseResponse:
+    """Transient from ``start`` under ``case`` (the drag, or nothing), for 1..n modes."""
+    md = system.modes
+    el = system.elastic
+    if start.displacement.shape != (md.vectors.shape[0],):
+        raise InputError("start.displacement", start.displacement.shape,
+                         f"must be a DOF vector of the free-free modes' mesh "
+                         f"({md.vectors.shape[0]},)")
+    a = md.left_vectors[:, el].T @ (mass @ start.displacement)
+    with warnings.catch_warnings():
+        # dt resolves the highest mode kept by construction; a user dt that does not
+        # is reported by the solver's CoarseStepWarning, which we let through.
+        warnings.simplefilter("default", CoarseStepWarning)
+        hist = integrate(system, case, zeta, q0=a)
+    m_n, v_n = md.moment[:, :, el], md.shear[:, :, el]
+    w = md.omega[el][:, None]
+    c = (hist.qdd + 2 * zeta * w * hist.qd) / w**2           # (n, T)
+    m_s = system.static_moment @ case.histories            # (n_el, 2, T)
+    v_s = system.static_shear @ case.histories
+    # Running sums over modes: the loads with the first N modes, N = 1..n (one
+    # (n_elements, 2, T) array at a time instead of all N at once).
+    mom, she = m_s.copy(), v_s.copy()
+    peak_m = np.empty((c.shape[0],) + mom.shape[:2])
+    peak_v = np.empty_like(peak_m)
+    for k in range(c.shape[0]):
+        mom -= m_n[:, :, k, None] * c[k]
+        she -= v_n[:, :, k, None] * c[k]
+        peak_m[k], peak_v[k] = np.abs(mom).max(axis=-1), np.abs(she).max(axis=-1)
+    expansion = np.cumsum(m_n * a, axis=2).transpose(2, 0, 1)
+    loads = TransientLoads(t=hist.t, element_x=md.element_x, moment=mom,
+                           shear=she, method="mode_acceleration",
+                           n_modes=int(a.size))
+    return ReleaseResponse(start=start, zeta=zeta, coefficients=a,
+                           expansion_moment=expansion, peak_moment=peak_m,
+                           peak_shear=peak_v, loads=loads)
