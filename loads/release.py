@@ -26,7 +26,6 @@ keep their launcher stiffness at the instant of release (the liquid is the same)
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,7 +34,6 @@ from beams.assembly import assemble_model
 from beams.loading import LateralLoads, checked
 from beams.model import StickModel
 from beams.modes import Modes
-from fem import CoarseStepWarning
 from fem.errors import InputError
 from loads.recovery import LoadCase, ModalSystem, TransientLoads, integrate, modal_system
 from loads.vehicle import Vehicle
@@ -91,7 +89,7 @@ class ReleaseResponse:
 
 
 @dataclass(frozen=True)
-class ReleaseStudy:
+class LaunchStudy:
     """Launch in a wind: drag start and constrained-mode starts, damped and undamped.
 
     Attributes
@@ -116,12 +114,44 @@ class ReleaseStudy:
     def element_x(self) -> np.ndarray:
         return self.free_modes.element_x
 
+    @property
+    def dampings(self) -> tuple[float, ...]:
+        return tuple(sorted({z for _, z in self.responses}))
 
-def release_study(vehicle: Vehicle, profile: WindProfile | None = None,
-                  drag_coefficient: float = SEED_DRAG_COEFFICIENT, n_modes: int = 8,
-                  dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
-                  constrained_modes: int = 3, duration: float | None = None,
-                  dt: float | None = None) -> ReleaseStudy:
+    def response(self, start: str, zeta: float) -> ReleaseResponse:
+        """The transient of the start named ``start`` at damping ``zeta``."""
+        try:
+            return self.responses[(start, float(zeta))]
+        except KeyError:
+            raise InputError("start/zeta", (start, zeta),
+                             f"was not run; runs: {sorted(self.responses)}") from None
+
+    def envelope_table(self, stations: np.ndarray | None = None) -> list[dict]:
+        """One row per station (default: the bay boundaries): pre-release moment, its
+        expansion in all kept modes, and the peak post-release moment of every start
+        and damping with 1..n modes (N m, magnitudes; seed Figs. 19-20)."""
+        x_nodes = np.append(self.element_x[:, 0], self.element_x[-1, 1])
+        xs = self.system.model.stations if stations is None else np.asarray(stations, float)
+        idx = [_node_index(x_nodes, x) for x in xs]
+        drag = self.starts[0]
+        rows = []
+        for x, i in zip(xs, idx):
+            row: dict = {"station_m": float(x),
+                         "pre_release_moment_Nm": float(_at_node(drag.moment, i))}
+            first = self.response(drag.name, self.dampings[0])
+            row["expansion_moment_Nm"] = float(_at_node(first.expansion_moment[-1], i))
+            for (name, z), r in self.responses.items():
+                key = f"{name}, zeta={z:g}"
+                row[key] = [float(_at_node(p, i)) for p in r.peak_moment]
+            rows.append(row)
+        return rows
+
+
+def launch_in_wind(vehicle: Vehicle, profile: WindProfile | None = None,
+                   drag_coefficient: float = SEED_DRAG_COEFFICIENT, n_modes: int = 8,
+                   dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
+                   constrained_modes: int = 3, duration: float | None = None,
+                   dt: float | None = None) -> LaunchStudy:
     """Post-release loads of ``vehicle`` launched in a steady wind.
 
     Parameters
@@ -144,7 +174,7 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
                    thrust_station: float | None = None, n_modes: int = 8,
                    dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
                    constrained_modes: int = 3, duration: float | None = None,
-                   dt: float | None = None, wind: WindLoading | None = None) -> ReleaseStudy:
+                   dt: float | None = None, wind: WindLoading | None = None) -> LaunchStudy:
     """Release of a supported stick model bent by steady ``loads`` that keep acting.
 
     Parameters
@@ -206,9 +236,21 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
         case = LoadCase(system.patterns, g, float(dt))
         for z in dampings:
             responses[(s.name, float(z))] = release_response(system, M, case, s, float(z))
-    return ReleaseStudy(wind=wind, launcher_modes=launcher_modes, free_modes=md,
+    return LaunchStudy(wind=wind, launcher_modes=launcher_modes, free_modes=md,
                         system=system, starts=starts, responses=responses,
                         duration=float(duration), dt=float(dt))
+
+
+def _node_index(x_nodes: np.ndarray, x: float) -> int:
+    i = int(np.argmin(np.abs(x_nodes - x)))
+    if abs(x_nodes[i] - x) > 1e-9 * (x_nodes[-1] - x_nodes[0]):
+        raise InputError("stations", x, "is not a node of the release model's mesh")
+    return i
+
+
+def _at_node(values: np.ndarray, i: int) -> float:
+    """Section just aft of node ``i`` (the aft end of the last element at the base)."""
+    return float(values[i, 0]) if i < len(values) else float(values[-1, 1])
 
 
 def _mode_starts(modes: Modes, count: int, drag: ReleaseStart) -> tuple[ReleaseStart, ...]:
@@ -235,11 +277,9 @@ def release_response(system: ModalSystem, mass, case: LoadCase, start: ReleaseSt
                          f"must be a DOF vector of the free-free modes' mesh "
                          f"({md.vectors.shape[0]},)")
     a = md.left_vectors[:, el].T @ (mass @ start.displacement)
-    with warnings.catch_warnings():
-        # dt resolves the highest mode kept by construction; a user dt that does not
-        # is reported by the solver's CoarseStepWarning, which we let through.
-        warnings.simplefilter("default", CoarseStepWarning)
-        hist = integrate(system, case, zeta, q0=a)
+    # The default dt resolves the highest mode kept; a coarser user dt is reported by
+    # the solver's CoarseStepWarning.
+    hist = integrate(system, case, zeta, q0=a)
     m_n, v_n = md.moment[:, :, el], md.shear[:, :, el]
     w = md.omega[el][:, None]
     c = (hist.qdd + 2 * zeta * w * hist.qd) / w**2           # (n, T)

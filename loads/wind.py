@@ -104,7 +104,7 @@ class WindLoading:
     pressure_width : (n,) ``q d = 1/2 rho U^2 d`` (N/m): the section force per unit
         aerodynamic coefficient (drag: times C_D; lift: times C_L)
     drag : (n,) steady drag per length ``C_D q d`` (N/m, +y)
-    drag_coefficient, air_density : the values used
+    drag_coefficient, air_density, profile : the values used
     """
 
     x: np.ndarray
@@ -115,6 +115,10 @@ class WindLoading:
     drag: np.ndarray
     drag_coefficient: float
     air_density: float
+    profile: WindProfile
+
+    def describe(self) -> str:
+        return self.profile.describe()
 
     @property
     def distributed(self) -> tuple[np.ndarray, np.ndarray]:
@@ -131,10 +135,11 @@ def wind_loading(model, profile: WindProfile, base_station: float, base_height: 
                  air_density: float = SEA_LEVEL_DENSITY) -> WindLoading:
     """Steady wind load along ``model`` (a ``StickModel`` with bay diameters).
 
-    The load is sampled at the model's element nodes and is linear between them, as the
-    consistent load vector of ``StickModel.static`` takes it: the step of diameter at a
-    bay boundary is smeared over the two elements beside it (an O(h) error in the load
-    distribution; the resultant is kept to the trapezoidal rule).
+    The load is sampled at the nodes of the model's own mesh (so it adds no node) and is
+    linear between them, as the consistent load vector of ``StickModel.static`` takes
+    it: the step of diameter at a bay boundary is smeared over the two elements beside
+    it (an O(h) error in the load distribution; the resultant is kept to the
+    trapezoidal rule).
     """
     _positive("drag_coefficient", drag_coefficient)
     _positive("air_density", air_density)
@@ -145,7 +150,9 @@ def wind_loading(model, profile: WindProfile, base_station: float, base_height: 
     d_bay = np.asarray(model.diameter, float)
     if d_bay.size == 0 or not np.all(d_bay > 0):
         raise InputError("diameter", model.diameter, "every bay needs a diameter > 0")
-    x = _sample_stations(model.stations, model.elements_per_bay)
+    from beams.assembly import assemble_model
+
+    x = assemble_model(model).mesh.x
     z = base_height + (base_station - x)
     speed = profile.at(z)
     bay = np.clip(np.searchsorted(model.stations, x, side="right") - 1, 0, len(d_bay) - 1)
@@ -154,12 +161,7 @@ def wind_loading(model, profile: WindProfile, base_station: float, base_height: 
     qd = 0.5 * air_density * speed**2 * d
     return WindLoading(x=x, height=z, speed=speed, diameter=d, pressure_width=qd,
                        drag=drag_coefficient * qd, drag_coefficient=float(drag_coefficient),
-                       air_density=float(air_density))
-
-
-def _sample_stations(stations: np.ndarray, per_bay: int) -> np.ndarray:
-    parts = [np.linspace(a, b, per_bay + 1)[:-1] for a, b in zip(stations[:-1], stations[1:])]
-    return np.concatenate(parts + [stations[-1:]])
+                       air_density=float(air_density), profile=profile)
 
 
 def _positive(name: str, value: float) -> None:

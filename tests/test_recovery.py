@@ -4,15 +4,13 @@ import warnings
 
 import numpy as np
 import pytest
-from scipy import signal
 
 from beams import StickModel
 from beams.assembly import assemble_model
-from beams.conventions import section_loads
-from beams.loading import load_vectors
 from fem import CoarseStepWarning
 from fem.errors import InputError, ModelError
 from loads.recovery import direct, integrate, load_case, modal_system, recover
+from validation.reference.state_space import state_space_moments
 
 L, EI, KAG, RHOA = 10.0, 2.0e7, 5.0e8, 120.0  # a stocky free-free beam: shear matters
 ENGINE = dict(forces=[(L, 1.0e3)])             # lateral engine force at the aft end
@@ -51,29 +49,10 @@ def test_complete_mode_acceleration_equals_full_state_space_solution():
     ma = recover(system, case, hist, "mode_acceleration")
     md_all = recover(system, case, hist, "mode_displacement")
 
-    asm = assemble_model(model, case.stations())
-    M, K = asm.mass.toarray(), asm.stiffness.toarray()
     el = system.elastic
-    MX = M @ md.vectors[:, el]
-    C = (MX * (2 * zeta * md.omega[el])) @ MX.T
-    Minv = np.linalg.inv(M)
-    n = asm.n_dof
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-    F, f_el = load_vectors(asm, case.patterns[0])
-    B = np.concatenate([np.zeros(n), Minv @ F])[:, None]
-    # Outputs: element end forces k d + m a* - f, with a* = M^-1 (F g - K x).
-    E = asm.mesh.element_dofs
-    sel = np.zeros((E.size, n))
-    sel[np.arange(E.size), E.ravel()] = 1.0
-    k_blk = np.zeros((E.size, E.size))
-    m_blk = np.zeros_like(k_blk)
-    for e in range(len(E)):
-        k_blk[4 * e:4 * e + 4, 4 * e:4 * e + 4] = asm.k_element[e]
-        m_blk[4 * e:4 * e + 4, 4 * e:4 * e + 4] = asm.m_element[e]
-    Cx = np.hstack([k_blk @ sel - m_blk @ sel @ Minv @ K, np.zeros((E.size, n))])
-    D = (m_blk @ sel @ Minv @ F - f_el.ravel())[:, None]
-    _, y, _ = signal.lsim((A, B, Cx, D), case.histories[0], t, interp=True)
-    moment, _ = section_loads(y.T.reshape(len(E), 4, -1))
+    moment, _ = state_space_moments(model, case.patterns[0], case.histories[0], t,
+                                    md.vectors[:, el], md.omega[el], zeta)
+    asm = assemble_model(model, case.stations())
     scale = np.abs(moment).max()
     assert np.abs(ma.moment - moment).max() <= 1e-8 * scale
     # Mode displacement with every mode differs only by the consistent-mass share of the

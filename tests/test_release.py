@@ -167,3 +167,41 @@ def test_default_time_step_resolves_every_kept_mode():
         warnings.simplefilter("error", CoarseStepWarning)
         st = release(cantilever(10), 8, duration=0.05)
     assert st.dt * st.free_modes.frequency[-1] == pytest.approx(1 / 20)
+
+
+def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
+    import json
+
+    from loads.cli import main
+    from loads.release import launch_in_wind
+    from loads.vehicle import default_vehicle
+    from loads.wind import WindProfile
+
+    args = ["release", "--out", str(tmp_path), "-n", "6", "--constrained", "1",
+            "--duration", "0.3", "--speed", "20"]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "launch in a wind" in text and "launcher mode" in text
+    for name in ("release_envelope.csv", "release.png"):
+        assert (tmp_path / name).stat().st_size > 0
+    assert main(args + ["--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    api = launch_in_wind(default_vehicle(), WindProfile(speed=20.0), n_modes=6,
+                         constrained_modes=1, duration=0.3)
+    rows = api.envelope_table()
+    key = "steady wind, zeta=0.02"
+    assert [r["station_m"] for r in data["envelope"]] == [r["station_m"] for r in rows]
+    np.testing.assert_allclose([r[key][-1] for r in data["envelope"]],
+                               [r[key][-1] for r in rows], rtol=1e-12)
+    # the drag moment at the base scales with the speed squared (20 vs 26.8 m/s)
+    base = data["envelope"][-1]["pre_release_moment_Nm"]
+    ref = launch_in_wind(default_vehicle(), n_modes=6, constrained_modes=0, duration=0.05)
+    assert base == pytest.approx(ref.envelope_table()[-1]["pre_release_moment_Nm"]
+                                 * (20.0 / 26.8224) ** 2, rel=1e-6)
+
+
+def test_cli_release_bad_option_is_a_clear_error(tmp_path, capsys):
+    from loads.cli import main
+
+    assert main(["release", "--out", str(tmp_path), "--speed", "-3"]) == 2
+    assert "speed" in capsys.readouterr().err
