@@ -53,6 +53,77 @@ def _parser() -> argparse.ArgumentParser:
     t.add_argument("--dt", type=float, default=None,
                    help="output interval in s (default: 1/20 of the highest mode's period)")
     t.set_defaults(run=_thrust)
+
+    r = sub.add_parser("release", help="launch in a wind: post-release moments (seed Figs. 19-20)",
+                       description="Release of the vehicle bent on its launcher by a steady "
+                       "wind (and from its constrained modes): free-free transient with the "
+                       "drag still acting, peak moments by mode acceleration vs mode count.")
+    _common(r)
+    r.add_argument("--speed", type=float, default=26.8224,
+                   help="mean wind speed in m/s at 10 m (default 26.8224 = 60 mph)")
+    r.add_argument("--exponent", type=float, default=1 / 7,
+                   help="power-law profile exponent (default 1/7; 0 = uniform)")
+    r.add_argument("--cd", type=float, default=0.55, help="steady drag coefficient (0.55)")
+    r.add_argument("--zeta", type=float, default=0.02,
+                   help="post-release modal damping run beside the undamped case (0.02)")
+    r.add_argument("-n", type=int, default=10,
+                   help="free-free elastic modes kept, slosh included (default 10)")
+    r.add_argument("--constrained", type=int, default=3,
+                   help="launcher bending modes used as extra starts (default 3)")
+    r.add_argument("--duration", type=float, default=None,
+                   help="transient length in s (default 5 periods of the first bending mode)")
+    r.set_defaults(run=_release)
+
+    c = sub.add_parser("campaign", help="run a load-case matrix and envelope it",
+                       description="Run every case of a campaign file (default: the "
+                       "embedded GTS-2 campaign), storing each result on disk so that an "
+                       "interrupted run resumes; print and write the envelopes.")
+    c.add_argument("file", nargs="?", type=Path, default=None,
+                   help="campaign TOML (default: loads/data/default_campaign.toml)")
+    c.add_argument("--out", type=Path, default=Path("missile-dynamics-out/campaign"),
+                   help="output directory (default ./missile-dynamics-out/campaign)")
+    c.add_argument("--store", type=Path, default=None,
+                   help="results store directory (default OUT/store)")
+    c.add_argument("--workers", type=int, default=1, help="local processes (default 1)")
+    c.add_argument("--scheduler", default=None,
+                   help="Dask scheduler address, e.g. tcp://host:8786 (needs the "
+                        "[distributed] extra)")
+    c.add_argument("--retry-failed", action="store_true",
+                   help="recompute cases whose stored result is an error")
+    c.add_argument("--json", action="store_true",
+                   help="print the cases and envelopes as JSON on stdout instead of text")
+    c.set_defaults(run=_campaign)
+
+    g = sub.add_parser("ground-wind", help="ground-wind loads on the launcher (seed Fig. 17)",
+                       description="Steady drag and random vortex-shedding lift and drag "
+                       "moments of the vehicle on its launcher, combined by seed eq. 46.")
+    _common(g)
+    g.add_argument("--speed", type=float, default=26.8224,
+                   help="mean wind speed in m/s at 10 m (default 26.8224 = 60 mph)")
+    g.add_argument("--exponent", type=float, default=0.0,
+                   help="power-law profile exponent (default 0: uniform, as seed Fig. 17)")
+    g.add_argument("--zeta", type=float, default=0.01,
+                   help="modal damping ratio of the launcher modes (default 0.01)")
+    g.add_argument("--method", choices=("full", "diagonal", "miles"), default="full",
+                   help="random-response integration (default full double sum)")
+    g.add_argument("-n", type=int, default=12, help="launcher modes kept (default 12)")
+    g.add_argument("--correlation", type=float, default=None,
+                   help="span-wise correlation length in diameters (default: fully "
+                        "correlated, seed eq. 34)")
+    g.add_argument("--exposure", type=float, default=None,
+                   help="exposure time in s: Davenport expected peak instead of 3 sigma")
+    g.set_defaults(run=_ground_wind)
+
+    s = sub.add_parser("shock", help="ground-shock bounds on the launcher (seed sec. 5.4)",
+                       description="Shock-spectrum bounds (ABS, SRSS, NRL, CQC) of the "
+                       "bending moment of the vehicle on its launcher under a lateral "
+                       "ground-shock pulse (default: 0.5 g, 50 ms half-sine), against the "
+                       "exact modal time history.")
+    _common(s)
+    s.add_argument("-n", type=int, default=12, help="launcher modes kept (default 12)")
+    s.add_argument("--zeta", type=float, default=0.02,
+                   help="modal damping ratio of every mode (default 0.02)")
+    s.set_defaults(run=_shock)
     return p
 
 
@@ -83,6 +154,35 @@ def _thrust(args: argparse.Namespace) -> int:
     from loads.report_thrust import run_thrust
 
     return _emit(run_thrust(args.vehicle, args.out, args.dt), args.json)
+
+
+def _campaign(args: argparse.Namespace) -> int:
+    from loads.report_campaign import run_campaign_command
+
+    progress = not args.json and sys.stderr.isatty()
+    return _emit(run_campaign_command(args.file, args.out, args.store, args.workers,
+                                      args.scheduler, progress, args.retry_failed), args.json)
+
+
+def _release(args: argparse.Namespace) -> int:
+    from loads.report_release import run_release
+
+    return _emit(run_release(args.vehicle, args.out, args.speed, args.exponent, args.cd,
+                             args.zeta, args.n, args.constrained, args.duration), args.json)
+
+
+def _shock(args: argparse.Namespace) -> int:
+    from loads.report_shock import run_shock
+
+    return _emit(run_shock(args.vehicle, args.out, args.n, args.zeta), args.json)
+
+
+def _ground_wind(args: argparse.Namespace) -> int:
+    from loads.report_ground_wind import run_ground_wind
+
+    return _emit(run_ground_wind(args.vehicle, args.out, args.speed, args.exponent,
+                                 args.zeta, args.method, args.n, args.correlation,
+                                 args.exposure), args.json)
 
 
 if __name__ == "__main__":  # pragma: no cover

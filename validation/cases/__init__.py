@@ -3,11 +3,15 @@
 
 from validation.cases import (
     axial_loads,
+    ground_winds,
+    launch_in_wind,
     longitudinal,
     lumped_closed_forms,
+    mode_acceleration,
     nike_tomahawk,
     seed_fig3_flight_modes,
     seed_fig4_effects,
+    shock_spectra,
     static_solutions,
     timoshenko_uniform,
 )
@@ -21,4 +25,8 @@ CASES = [
     seed_fig4_effects,
     seed_fig3_flight_modes,
     longitudinal,
+    mode_acceleration,
+    launch_in_wind,
+    ground_winds,
+    shock_spectra,
 ]
