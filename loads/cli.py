@@ -74,6 +74,13 @@ def _parser() -> argparse.ArgumentParser:
                    help="transient length in s (default 5 periods of the first bending mode)")
     r.set_defaults(run=_release)
 
+    rp = sub.add_parser("report", help="the vehicle loads report (HTML): every standard analysis",
+                        description="Run the standard analyses of the vehicle (modes, ground "
+                        "winds, launch in a wind, thrust build-up, shock bounds, flight) and "
+                        "write one self-contained HTML report plus each analysis' CSV files.")
+    _common(rp)
+    rp.set_defaults(run=_report)
+
     c = sub.add_parser("campaign", help="run a load-case matrix and envelope it",
                        description="Run every case of a campaign file (default: the "
                        "embedded GTS-2 campaign), storing each result on disk so that an "
@@ -154,6 +161,15 @@ def _thrust(args: argparse.Namespace) -> int:
     from loads.report_thrust import run_thrust
 
     return _emit(run_thrust(args.vehicle, args.out, args.dt), args.json)
+
+
+def _report(args: argparse.Namespace) -> int:
+    from loads.report_html import run_report
+
+    progress = not args.json and sys.stderr.isatty()
+    run = run_report(args.vehicle, args.out, progress)
+    _emit(run, args.json)
+    return 0 if run.ok else 1
 
 
 def _campaign(args: argparse.Namespace) -> int:
