@@ -106,9 +106,12 @@ def _parser() -> argparse.ArgumentParser:
                        "moments of the vehicle on its launcher, combined by seed eq. 46.")
     _common(g)
     g.add_argument("--speed", type=float, default=26.8224,
-                   help="mean wind speed in m/s at 10 m (default 26.8224 = 60 mph)")
+                   help="mean wind speed in m/s at the reference height (default 26.8224 = "
+                        "60 mph)")
     g.add_argument("--exponent", type=float, default=0.0,
                    help="power-law profile exponent (default 0: uniform, as seed Fig. 17)")
+    g.add_argument("--reference-height", type=float, default=10.0,
+                   help="height in m where --speed applies (default 10)")
     g.add_argument("--zeta", type=float, default=0.01,
                    help="modal damping ratio of the launcher modes (default 0.01)")
     g.add_argument("--method", choices=("full", "diagonal", "miles"), default="full",
@@ -131,6 +134,37 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--zeta", type=float, default=0.02,
                    help="modal damping ratio of every mode (default 0.02)")
     s.set_defaults(run=_shock)
+
+    fl = sub.add_parser("flight", help="in-flight stability and gust loads (seed Figs. 10-14)",
+                        description="Coupled rigid-body, bending-sloshing, engine, actuator "
+                        "and autopilot model at maximum dynamic pressure: closed-loop poles, "
+                        "loop margins at the actuator command, 1-cosine gust response "
+                        "(mode acceleration) and rms loads in a Dryden gust.")
+    _common(fl)
+    fl.add_argument("--time", type=float, default=60.0,
+                    help="flight time in s (default 60: maximum dynamic pressure)")
+    fl.add_argument("--velocity", type=float, default=350.0, help="m/s (default 350)")
+    fl.add_argument("--density", type=float, default=0.44, help="kg/m^3 (default 0.44)")
+    fl.add_argument("-n", type=int, default=10,
+                    help="elastic bending-sloshing modes (default 10)")
+    fl.add_argument("--gust", choices=("1-cosine", "triangular"), default="1-cosine",
+                    help="discrete gust shape (default 1-cosine)")
+    fl.set_defaults(run=_flight)
+
+    na = sub.add_parser("nastran", help="NASTRAN bulk-data deck of the stick model (pyNastran)",
+                        description="Write the lateral stick model as a NASTRAN deck (GRID, "
+                        "CBAR, CONM2, CELAS2, SPC1; SOL 103), read it back with pyNastran "
+                        "and compare its mass properties with ours. Needs the [nastran] extra.")
+    _common(na)
+    na.add_argument("--config", choices=("launcher", "flight"), default="launcher",
+                    help="on the launcher at lift-off (default), or free-free in flight")
+    na.add_argument("--time", type=float, default=0.0,
+                    help="flight time in s from lift-off (default 0)")
+    na.add_argument("-n", type=int, default=12,
+                    help="modes requested by the EIGRL card (default 12; 0: bulk data only)")
+    na.add_argument("--axial", action="store_true",
+                    help="leave the axial DOF free (default: planar bending, T1 held)")
+    na.set_defaults(run=_nastran)
     return p
 
 
@@ -187,6 +221,13 @@ def _release(args: argparse.Namespace) -> int:
                              args.zeta, args.n, args.constrained, args.duration), args.json)
 
 
+def _flight(args: argparse.Namespace) -> int:
+    from loads.report_flight import run_flight
+
+    return _emit(run_flight(args.vehicle, args.out, args.time, args.velocity, args.density,
+                            args.n, args.gust), args.json)
+
+
 def _shock(args: argparse.Namespace) -> int:
     from loads.report_shock import run_shock
 
@@ -198,7 +239,19 @@ def _ground_wind(args: argparse.Namespace) -> int:
 
     return _emit(run_ground_wind(args.vehicle, args.out, args.speed, args.exponent,
                                  args.zeta, args.method, args.n, args.correlation,
-                                 args.exposure), args.json)
+                                 args.exposure, args.reference_height), args.json)
+
+
+def _nastran(args: argparse.Namespace) -> int:
+    from loads.report_nastran import run_nastran
+
+    try:
+        run = run_nastran(args.vehicle, args.config, args.time, args.out,
+                          args.n if args.n != 0 else None, args.axial)
+    except ModuleNotFoundError as err:  # pyNastran not installed: name the extra
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    return _emit(run, args.json)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,0 +1,335 @@
+r"""Ground-wind loads of a vehicle erected on its launcher (seed 001 section 5.1).
+
+Three loads act in a steady wind of mean speed ``U(z)``:
+
+* the **steady drag** ``C_DS q(x) d(x)`` along the wind (eq. 45), a static load: solved
+  with ``StickModel.static`` on the launcher springs, gravity's beam-column effect
+  included;
+* the **oscillatory drag** ``q d C_D'(t)`` along the wind (eq. 31) and
+* the **oscillatory lift** ``q d C_L(t)`` across it (eqs. 28, 30), random, from the
+  turbulent vortex shedding; responses from :mod:`loads.random_response`.
+
+The stick model is axisymmetric, so its modes serve both planes. The peaks combine by
+eq. 46, ``M_R = sqrt((|M_DS| + k sigma_OD)^2 + (k sigma_OL)^2)``, with ``k = 3`` (the
+seed's 3-sigma) or the Davenport expected-peak factor of each response over an exposure
+time; the sum assumes the drag and lift peaks coincide in time (conservative, as the
+seed says).
+
+Modelling choices (each an argument)
+    * Strouhal scaling at one reference speed and diameter (the seed's "representative
+      diameter"): the largest diameter, and the mean speed at the nose height, where the
+      low modes' generalized forces come from (exact for the seed's uniform wind).
+    * Spatial correlation: the seed's eq. 34 ``f = F(x) T(t)`` is a fully correlated
+      load (the default, conservative for the first modes); ``correlation_diameters``
+      sets an exponential coherence ``exp(-|dx| / (n d))`` instead (measured span-wise
+      correlation lengths at high Re are a few diameters).
+    * Mode-displacement recovery of the section loads (eq. 44) from the modal element
+      forces; damping ``zeta`` on every mode (default 0.01, a lightly damped structure on
+      its launcher; slosh modes take the same unless an array is given).
+    * Not modelled: along-wind buffeting by the wind's own turbulence, aeroelastic
+      (motion-induced) forces and lock-in, the tip's 3-D flow (seed: conservative).
+
+Units: SI. Moments follow ``beams.conventions``; the table reports magnitudes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from fem.errors import InputError
+from loads.random_response import (
+    ModalLoad,
+    RandomResponse,
+    modal_load,
+    peak_factor,
+    random_response,
+    response_psd,
+)
+from loads.spectra import InputPSD, StrouhalSpectrum
+from loads.wind import (
+    SEA_LEVEL_DENSITY,
+    SEED_DRAG_COEFFICIENT,
+    SEED_WIND_SPEED,
+    WindLoading,
+    WindProfile,
+    wind_loading,
+)
+
+if TYPE_CHECKING:
+    from beams.model import StickModel
+    from beams.modes import Modes
+    from beams.static import StaticResponse
+    from loads.vehicle import Configuration, Vehicle
+
+#: Modal damping ratio of the launcher modes by default (lightly damped structure).
+DEFAULT_ZETA = 0.01
+#: Modes kept by default: the first 12 launcher modes reach ~60 Hz on the default
+#: vehicle, far above the shedding band (a few Hz).
+DEFAULT_MODES = 12
+
+
+@dataclass(frozen=True)
+class StationMoments:
+    """One row of the Fig. 17-like table (N m; magnitudes).
+
+    ``distance_from_base`` (m) is measured up from the launcher station."""
+
+    station: float
+    distance_from_base: float
+    steady_drag: float
+    oscillatory_drag: float
+    oscillatory_lift: float
+    resultant: float
+
+
+@dataclass(frozen=True)
+class GroundWindLoads:
+    """Ground-wind bending moments along the vehicle on its launcher.
+
+    Attributes
+    ----------
+    label : configuration and wind description.
+    wind : the steady wind loading (``pressure_width`` = ``q d``).
+    modes : the launcher modes used; zeta : (n,) their damping ratios.
+    reference_speed, reference_diameter : Strouhal scaling (m/s, m).
+    lift_psd, drag_psd : the coefficient PSDs (rad/s) at that scaling.
+    load : generalized-force matrix per unit coefficient PSD.
+    steady : static response to the steady drag.
+    drag, lift : random responses in the drag and lift planes (mean squares).
+    drag_factor, lift_factor : (n_elements, 2) peak factors applied (3 or Davenport).
+    element_x : (n_elements, 2) element-end stations (m).
+    resultant : (n_elements, 2) eq. 46 moment (N m, magnitude).
+    base_station : launcher station (m).
+    bay_stations : (n_bays + 1,) the station table's stations (m), table default.
+    """
+
+    label: str
+    wind: WindLoading
+    modes: Modes
+    zeta: np.ndarray
+    reference_speed: float
+    reference_diameter: float
+    lift_psd: InputPSD
+    drag_psd: InputPSD
+    load: ModalLoad
+    steady: StaticResponse
+    drag: RandomResponse
+    lift: RandomResponse
+    drag_factor: np.ndarray
+    lift_factor: np.ndarray
+    element_x: np.ndarray
+    resultant: np.ndarray
+    base_station: float
+    bay_stations: np.ndarray
+
+    @property
+    def steady_moment(self) -> np.ndarray:
+        """(n_elements, 2) steady-drag moment magnitude (N m)."""
+        return np.abs(self.steady.moment)
+
+    @property
+    def drag_peak(self) -> np.ndarray:
+        """(n_elements, 2) ``k sigma`` of the oscillatory drag moment (N m)."""
+        return self.drag_factor * self.drag.rms_moment
+
+    @property
+    def lift_peak(self) -> np.ndarray:
+        """(n_elements, 2) ``k sigma`` of the oscillatory lift moment (N m)."""
+        return self.lift_factor * self.lift.rms_moment
+
+    def table(self, stations: np.ndarray | None = None) -> list[StationMoments]:
+        """Rows at node ``stations`` (default: the bay stations, base first); the value is
+        the section just forward of the node (the aft end of the element ending there)."""
+        x_nodes = self.modes.x
+        if stations is None:
+            stations = self.bay_stations[::-1]
+        rows = []
+        for s in np.asarray(stations, float):
+            i = int(np.argmin(np.abs(x_nodes - s)))
+            if abs(x_nodes[i] - s) > 1e-9 * np.ptp(x_nodes):
+                raise InputError("station", float(s), "is not a node of the modes' mesh")
+            e, end = (0, 0) if i == 0 else (i - 1, 1)
+            rows.append(StationMoments(
+                float(s), float(self.base_station - s), float(self.steady_moment[e, end]),
+                float(self.drag_peak[e, end]), float(self.lift_peak[e, end]),
+                float(self.resultant[e, end])))
+        return rows
+
+    def base_moment_psd(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One-sided PSD ((N m)^2 per rad/s) of the base moment in the drag and lift
+        planes at ``omega`` (rad/s), full double sum."""
+        keep = np.arange(self.modes.n_rigid, self.modes.n)
+        R = self.modes.moment[-1, 1, keep][None, :]
+        G = self.load.matrix[np.ix_(keep, keep)]
+        w = self.modes.omega[keep]
+        d = response_psd(omega, w, self.zeta, G, self.drag_psd, R)[:, 0]
+        lift = response_psd(omega, w, self.zeta, G, self.lift_psd, R)[:, 0]
+        return d, lift
+
+
+def ground_wind_loads(
+    vehicle: Vehicle,
+    profile: WindProfile | None = None,
+    lift: StrouhalSpectrum | None = None,
+    drag: StrouhalSpectrum | None = None,
+    drag_coefficient: float = SEED_DRAG_COEFFICIENT,
+    zeta: float | np.ndarray = DEFAULT_ZETA,
+    n_modes: int = DEFAULT_MODES,
+    method: str = "full",
+    correlation_diameters: float | None = None,
+    sigma_factor: float = 3.0,
+    exposure_time: float | None = None,
+    air_density: float = SEA_LEVEL_DENSITY,
+) -> GroundWindLoads:
+    """Steady and random ground-wind moments of ``vehicle`` on its launcher.
+
+    Parameters
+    ----------
+    vehicle : a ``loads.vehicle.Vehicle`` with a launcher.
+    profile : mean wind; default the seed's uniform 60 mph (26.8 m/s).
+    lift, drag : coefficient spectra; default :meth:`StrouhalSpectrum.lift` / ``.drag``.
+    drag_coefficient : steady ``C_DS`` (default the seed's 0.55).
+    zeta : modal damping ratio (scalar or one per mode), > 0.
+    n_modes : launcher modes kept.
+    method : ``"full"``, ``"diagonal"`` or ``"miles"`` (:mod:`loads.random_response`).
+    correlation_diameters : span-wise correlation length in reference diameters;
+        ``None`` = fully correlated (seed eq. 34).
+    sigma_factor : peak factor ``k`` of eq. 46 (default 3), used unless
+        ``exposure_time`` (s) is given, which selects Davenport's expected peak.
+    air_density : kg/m^3.
+    """
+    cfg = vehicle.configuration("launcher")
+    if vehicle.launcher is None:  # pragma: no cover - configuration() refuses first
+        raise InputError("launcher", None, "the vehicle has no launcher")
+    modes = cfg.modes(n_modes)
+    return analyse(cfg, modes, vehicle.launcher.x, vehicle.launcher.height, profile, lift,
+                   drag, drag_coefficient, zeta, method, correlation_diameters,
+                   sigma_factor, exposure_time, air_density)
+
+
+def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: float,
+            profile: WindProfile | None = None, lift: StrouhalSpectrum | None = None,
+            drag: StrouhalSpectrum | None = None,
+            drag_coefficient: float = SEED_DRAG_COEFFICIENT,
+            zeta: float | np.ndarray = DEFAULT_ZETA, method: str = "full",
+            correlation_diameters: float | None = None, sigma_factor: float = 3.0,
+            exposure_time: float | None = None,
+            air_density: float = SEA_LEVEL_DENSITY) -> GroundWindLoads:
+    """:func:`ground_wind_loads` on given launcher modes (reused across wind speeds)."""
+    profile = WindProfile.uniform(SEED_WIND_SPEED) if profile is None else profile
+    lift = StrouhalSpectrum.lift() if lift is None else lift
+    drag = StrouhalSpectrum.drag() if drag is None else drag
+    if not (np.isfinite(sigma_factor) and sigma_factor > 0):
+        raise InputError("sigma_factor", sigma_factor, "must be finite and > 0")
+    if modes.n_rigid:
+        raise InputError("modes", modes.n_rigid, "need launcher (supported) modes")
+    z = np.broadcast_to(np.asarray(zeta, float), (modes.n,)).copy() if np.ndim(zeta) == 0 \
+        else np.asarray(zeta, float)
+    wind = wind_on_nodes(cfg.model, modes.x, profile, base_station, base_height,
+                         drag_coefficient, air_density)
+    d_ref = float(np.max(np.asarray(cfg.model.diameter, float)))
+    u_ref = float(wind.speed[0])  # at the nose height
+    if not u_ref > 0:
+        raise InputError("wind speed at the nose", u_ref, "must be > 0")
+    corr = None if correlation_diameters is None else float(correlation_diameters) * d_ref
+    if corr is not None and not (np.isfinite(corr) and corr > 0):
+        raise InputError("correlation_diameters", correlation_diameters, "must be > 0")
+    load = modal_load(modes, cfg.model, wind.x, wind.pressure_width, corr, cfg.thrust_station)
+    steady = cfg.model.static(distributed=wind.distributed,
+                              axial_acceleration=cfg.axial_acceleration,
+                              thrust_station=cfg.thrust_station)
+    if steady.moment.shape != modes.moment.shape[:2]:
+        raise InputError("mesh", steady.moment.shape, "static and modal meshes differ")
+    lift_psd, drag_psd = lift.psd(u_ref, d_ref), drag.psd(u_ref, d_ref)
+    r_drag = random_response(modes, load, drag_psd, z, method)
+    r_lift = random_response(modes, load, lift_psd, z, method)
+    if exposure_time is None:
+        k_d = np.full(r_drag.moment.shape, float(sigma_factor))
+        k_l = np.full(r_lift.moment.shape, float(sigma_factor))
+    else:
+        k_d = _peak(r_drag, exposure_time)
+        k_l = _peak(r_lift, exposure_time)
+    res = np.hypot(np.abs(steady.moment) + k_d * r_drag.rms_moment, k_l * r_lift.rms_moment)
+    return GroundWindLoads(
+        label=f"{cfg.label}, {profile.describe()}, C_DS {drag_coefficient:g}, zeta "
+              f"{float(np.min(z)):g}{'' if np.ptp(z) == 0 else '+'}, {method}",
+        wind=wind, modes=modes, zeta=z, reference_speed=u_ref, reference_diameter=d_ref,
+        lift_psd=lift_psd, drag_psd=drag_psd, load=load, steady=steady, drag=r_drag,
+        lift=r_lift, drag_factor=k_d, lift_factor=k_l, element_x=modes.element_x,
+        resultant=res, base_station=float(base_station),
+        bay_stations=np.asarray(cfg.model.stations, float))
+
+
+def wind_on_nodes(model: StickModel, x: np.ndarray, profile: WindProfile,
+                  base_station: float, base_height: float,
+                  drag_coefficient: float = SEED_DRAG_COEFFICIENT,
+                  air_density: float = SEA_LEVEL_DENSITY) -> WindLoading:
+    """``loads.wind.wind_loading`` sampled at the nodes ``x`` of the modes' mesh.
+
+    The modes' mesh may carry a node the model's own mesh lacks (the thrust station), so
+    sampling ``q d`` at the modes' nodes (same diameter rule: the mean of the two bays at
+    a bay boundary) makes the static solve and the modal projection see one and the
+    same piecewise-linear load, whatever the wind module samples.
+    """
+    ref = wind_loading(model, profile, base_station, base_height, drag_coefficient,
+                       air_density)  # validates every input
+    x = np.asarray(x, float)
+    z = base_height + (base_station - x)
+    speed = profile.at(z)
+    d_bay = np.asarray(model.diameter, float)
+    st = np.asarray(model.stations, float)
+    aft_bay = np.clip(np.searchsorted(st, x, side="right") - 1, 0, len(d_bay) - 1)
+    fwd_bay = np.clip(np.searchsorted(st, x, side="left") - 1, 0, len(d_bay) - 1)
+    d = 0.5 * (d_bay[aft_bay] + d_bay[fwd_bay])
+    qd = 0.5 * air_density * speed**2 * d
+    return replace(ref, x=x, height=z, speed=speed, diameter=d, pressure_width=qd,
+                   drag=drag_coefficient * qd)
+
+
+def _peak(r: RandomResponse, exposure_time: float) -> np.ndarray:
+    rate = r.moment_rate()
+    # sections carrying no moment (the free nose end) have no rate: factor 0 there
+    live = r.moment > 0
+    out = np.zeros(r.moment.shape)
+    out[live] = peak_factor(rate[live], exposure_time)
+    return out
+
+
+@dataclass(frozen=True)
+class SpeedSweep:
+    """Base moments (N m, magnitudes) vs mean wind speed (m/s)."""
+
+    speed: np.ndarray
+    steady_drag: np.ndarray
+    oscillatory_drag: np.ndarray
+    oscillatory_lift: np.ndarray
+    resultant: np.ndarray
+
+
+def resultant_vs_speed(vehicle: Vehicle, speeds: np.ndarray, exponent: float = 0.0,
+                       reference_height: float = 10.0, **options) -> SpeedSweep:
+    """Base moments of :func:`ground_wind_loads` for each speed (the modes solved once).
+
+    ``speeds`` are the reference speeds of a power-law profile with ``exponent``
+    (0: uniform); ``options`` pass to :func:`analyse`.
+    """
+    speeds = np.asarray(speeds, float)
+    if speeds.ndim != 1 or speeds.size == 0 or np.any(~np.isfinite(speeds)) \
+            or np.any(speeds <= 0):
+        raise InputError("speeds", speeds, "need a 1-D array of speeds > 0")
+    cfg = vehicle.configuration("launcher")
+    modes = cfg.modes(options.pop("n_modes", DEFAULT_MODES))
+    launcher = vehicle.launcher
+    assert launcher is not None  # configuration("launcher") refused otherwise
+    rows = []
+    for u in speeds:
+        prof = WindProfile(speed=float(u), reference_height=reference_height,
+                           exponent=exponent)
+        r = analyse(cfg, modes, launcher.x, launcher.height, prof, **options)
+        rows.append([r.steady_moment[-1, 1], r.drag_peak[-1, 1], r.lift_peak[-1, 1],
+                     r.resultant[-1, 1]])
+    a = np.array(rows)
+    return SpeedSweep(speeds, a[:, 0], a[:, 1], a[:, 2], a[:, 3])
