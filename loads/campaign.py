@@ -450,9 +450,34 @@ def _modes_case(vehicle: str | None, config: str = "flight", time: float = 0.0,
             "scalars": {f"f{i + 1}_Hz": float(f) for i, f in enumerate(md.frequency)}}
 
 
+def _ground_wind_case(vehicle: str | None, speed: float = 26.8224, exponent: float = 0.0,
+                     zeta: float = 0.01, n_modes: int = 12, method: str = "full",
+                     correlation_diameters: float | None = None,
+                     exposure_time: float | None = None) -> dict:
+    from loads.ground_wind import ground_wind_loads
+    from loads.wind import WindProfile
+
+    v = _vehicle(vehicle)
+    gw = ground_wind_loads(v, WindProfile(speed=speed, exponent=exponent), zeta=zeta,
+                           n_modes=n_modes, method=method,
+                           correlation_diameters=correlation_diameters,
+                           exposure_time=exposure_time)
+    x = np.asarray(gw.bay_stations, float)
+    rows = gw.table(x)
+    out = {}
+    for field_name, key in (("resultant", "ground_wind_resultant_moment_Nm"),
+                            ("steady_drag", "ground_wind_steady_moment_Nm"),
+                            ("oscillatory_drag", "ground_wind_drag_peak_moment_Nm"),
+                            ("oscillatory_lift", "ground_wind_lift_peak_moment_Nm")):
+        out[key] = {"stations": x.tolist(), "values": [getattr(r, field_name) for r in rows]}
+    return {"stations_outputs": out,
+            "scalars": {"base_resultant_moment_Nm": max(r.resultant for r in rows)}}
+
+
 #: Analyses a case can name: ``f(vehicle_file_or_None, **params) -> dict`` with
 #: ``stations_outputs`` ({name: {"stations", "values"}}) and ``scalars``.
 ANALYSES: dict[str, Callable[..., dict]] = {
     "release": _release_case,
+    "ground-wind": _ground_wind_case,
     "modes": _modes_case,
 }

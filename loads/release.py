@@ -151,7 +151,8 @@ def launch_in_wind(vehicle: Vehicle, profile: WindProfile | None = None,
                    drag_coefficient: float = SEED_DRAG_COEFFICIENT, n_modes: int = 8,
                    dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
                    constrained_modes: int = 3, duration: float | None = None,
-                   dt: float | None = None) -> LaunchStudy:
+                   dt: float | None = None, swing: str = "ground-wind",
+                   sigma_factor: float = 3.0) -> LaunchStudy:
     """Post-release loads of ``vehicle`` launched in a steady wind.
 
     Parameters
@@ -160,21 +161,38 @@ def launch_in_wind(vehicle: Vehicle, profile: WindProfile | None = None,
     profile : wind profile (default: 60 mph at 10 m, 1/7 power law)
     drag_coefficient : steady C_D (default the seed's 0.55)
     n_modes, dampings, constrained_modes, duration, dt : as in :func:`launch_release`
+    swing : amplitude of the constrained-mode starts: ``"ground-wind"`` (default) bends
+        each launcher mode to ``sigma_factor`` times its rms modal coordinate under the
+        vortex-shedding lift of the same wind (:mod:`loads.ground_wind`, its defaults,
+        fully correlated), in the lift plane, where no steady load acts after release;
+        ``"base-moment"`` bends it until its base moment equals the steady drag's
     """
     if vehicle.launcher is None:
         raise InputError("launcher", None, "the vehicle file has no [launcher] table")
+    if swing not in ("ground-wind", "base-moment"):
+        raise InputError("swing", swing, "must be 'ground-wind' or 'base-moment'")
     cfg = vehicle.configuration("launcher")
     wind = launcher_wind(vehicle, profile, drag_coefficient)
     drag = checked(cfg.model, distributed=wind.distributed)
+    amplitudes = None
+    if swing == "ground-wind" and constrained_modes > 0:
+        from loads.ground_wind import ground_wind_loads
+
+        n = constrained_modes + len(cfg.model.slosh) + 2
+        gw = ground_wind_loads(vehicle, wind.profile, drag_coefficient=drag_coefficient,
+                               n_modes=n)
+        amplitudes = sigma_factor * np.sqrt(np.diag(gw.lift.covariance.c0))
     return launch_release(cfg.model, drag, cfg.axial_acceleration, cfg.thrust_station,
-                          n_modes, dampings, constrained_modes, duration, dt, wind=wind)
+                          n_modes, dampings, constrained_modes, duration, dt, wind=wind,
+                          swing_amplitudes=amplitudes)
 
 
 def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: float = 0.0,
                    thrust_station: float | None = None, n_modes: int = 8,
                    dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
                    constrained_modes: int = 3, duration: float | None = None,
-                   dt: float | None = None, wind: WindLoading | None = None) -> LaunchStudy:
+                   dt: float | None = None, wind: WindLoading | None = None,
+                   swing_amplitudes: np.ndarray | None = None) -> LaunchStudy:
     """Release of a supported stick model bent by steady ``loads`` that keep acting.
 
     Parameters
@@ -185,11 +203,13 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
         launcher; it shapes the pre-release state and the constrained modes only)
     n_modes : free-free elastic modes kept (slosh and bending, in frequency order)
     dampings : post-release damping ratios to run (seed: 0 and 0.02)
-    constrained_modes : number of launcher bending modes used as starts, each bent to
-        the amplitude at which its base moment equals the steady-load base moment (the
-        seed recommends a start per constrained mode with appreciable wind-induced
-        amplitude; the response is linear in the start, so scale a mode's results by
-        its real amplitude ratio)
+    constrained_modes : number of launcher bending modes used as starts (the seed
+        recommends a start per constrained mode with appreciable wind-induced amplitude),
+        each released at rest at the top of its swing, with no steady load
+    swing_amplitudes : modal-coordinate amplitude of each launcher mode (mass-normalized,
+        in launcher-mode order, as many as the launcher modes solved); None: each mode is
+        bent until its base moment equals the steady-load base moment (the response is
+        linear in the start: scale by the real amplitude ratio)
     duration : transient length (s); default 5 periods of the lowest free-free bending
         mode, which covers the seed's peaks (within the first cycles)
     dt : output step (s); default 1/20 of the period of the highest mode kept
@@ -220,7 +240,7 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
                                                                atol=1e-9 * model.length):
             raise InputError("thrust_station", thrust_station,
                              f"adds a node to the {what} that the free-free modes lack")
-    starts = (drag,) + _mode_starts(launcher_modes, constrained_modes, drag)
+    starts = (drag,) + _mode_starts(launcher_modes, constrained_modes, drag, swing_amplitudes)
     md = system.modes
     omega = md.omega[system.elastic]
     bending = omega[[k == "bending" for k in md.kind[system.elastic]]]
@@ -253,17 +273,25 @@ def _at_node(values: np.ndarray, i: int) -> float:
     return float(values[i, 0]) if i < len(values) else float(values[-1, 1])
 
 
-def _mode_starts(modes: Modes, count: int, drag: ReleaseStart) -> tuple[ReleaseStart, ...]:
-    """The first ``count`` launcher bending modes, each scaled so that its base moment
-    equals the drag start's (sign: bent the same way as by the drag)."""
+def _mode_starts(modes: Modes, count: int, drag: ReleaseStart,
+                 amplitudes: np.ndarray | None) -> tuple[ReleaseStart, ...]:
+    """The first ``count`` launcher bending modes at their swing amplitude, or (None)
+    scaled so that the base moment equals the drag start's, bent the same way."""
+    if amplitudes is not None and len(amplitudes) < modes.n:
+        raise InputError("swing_amplitudes", len(amplitudes),
+                         f"must give one amplitude per launcher mode ({modes.n})")
     out = []
     base_drag = drag.moment[-1, 1]
     for j in np.flatnonzero(np.array(modes.kind) == "bending")[:count]:
         base = modes.moment[-1, 1, j]
-        s = base_drag / base
+        if amplitudes is None:
+            s, how = base_drag / base, "base moment of the drag"
+        else:
+            s, how = float(amplitudes[j]) * np.sign(base_drag / base), "swing"
         out.append(ReleaseStart(
-            f"launcher mode {j + 1} ({modes.frequency[j]:.3g} Hz)", modes.vectors[:, j] * s,
-            modes.moment[:, :, j] * s, modes.shear[:, :, j] * s, False))
+            f"launcher mode {j + 1} ({modes.frequency[j]:.3g} Hz), {how}",
+            modes.vectors[:, j] * s, modes.moment[:, :, j] * s, modes.shear[:, :, j] * s,
+            False))
     return tuple(out)
 
 

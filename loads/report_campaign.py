@@ -45,13 +45,14 @@ class CampaignRun:
             status = "ok" if x["status"] == "ok" else f"FAILED: {x['error']}"
             lines.append(f"  {x['name']:<44} {x['analysis']:<12} {x['elapsed_s']:7.2f} s  "
                          f"{status}")
+        width = max((len(x["name"]) for x in r.records), default=14)
         for name, e in self.envelopes.items():
             lines += ["", f"envelope of {name} over {len(r.ok())} successful cases",
-                      f"{'x (m)':>7} {'max':>12}  {'governing case':<34} {'min':>12}  "
+                      f"{'x (m)':>7} {'max':>12}  {'governing case':<{width}} {'min':>12}  "
                       "governing case"]
             for row in e.rows():
                 lines.append(f"{row['station_m']:7.2f} {row['max']:12.4g}  "
-                             f"{row['max_case'][:34]:<34} {row['min']:12.4g}  "
+                             f"{row['max_case']:<{width}} {row['min']:12.4g}  "
                              f"{row['min_case']}")
         lines += ["", "  files: " + ", ".join(str(f) for f in self.files)]
         return "\n".join(lines)

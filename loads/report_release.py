@@ -78,12 +78,17 @@ class ReleaseRun:
                          f"{abs(r['expansion_moment_Nm']) / 1e3:9.1f} {vals} {hi[-1] / 1e3:8.1f}")
         others = st.starts[1:]
         if others:
-            lines += ["", f"peak moment (kN m) after release from a constrained-mode swing, "
-                      f"N = {n}, zeta = {z_hi:g}; each mode bent so that its base moment "
-                      "equals the steady drag's (scale by the real amplitude ratio)"]
-            lines.append(f"{'x (m)':>7} " + " ".join(f"{s.name[:22]:>23}" for s in others))
+            swing = others[0].name.rsplit(", ", 1)[-1] == "swing"
+            how = ("each at 3 sigma of its modal response to the vortex-shedding lift of "
+                   "the same wind (lift plane, no steady load)" if swing else
+                   "each bent so that its base moment equals the steady drag's (scale by "
+                   "the real amplitude ratio)")
+            lines += ["", f"peak moment (kN m) after release at the top of a constrained-mode "
+                      f"swing, N = {n}, zeta = {z_hi:g}; {how}"]
+            lines.append(f"{'x (m)':>7} " + " ".join(
+                f"{s.name.split(', ')[0].replace('launcher ', ''):>23}" for s in others))
             for r in rows:
-                vals = " ".join(f"{r[f'{s.name}, zeta={z_hi:g}'][-1] / 1e3:23.1f}"
+                vals = " ".join(f"{r[f'{s.name}, zeta={z_hi:g}'][-1] / 1e3:23.2f}"
                                 for s in others)
                 lines.append(f"{r['station_m']:7.2f} {vals}")
         lines += ["", "  pre-rel.: moment on the launcher; expans.: its expansion in the "

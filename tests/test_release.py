@@ -181,7 +181,7 @@ def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
             "--duration", "0.3", "--speed", "20"]
     assert main(args) == 0
     text = capsys.readouterr().out
-    assert "launch in a wind" in text and "launcher mode" in text
+    assert "launch in a wind" in text and "constrained-mode swing" in text
     for name in ("release_envelope.csv", "release.png"):
         assert (tmp_path / name).stat().st_size > 0
     assert main(args + ["--json"]) == 0
@@ -205,3 +205,25 @@ def test_cli_release_bad_option_is_a_clear_error(tmp_path, capsys):
 
     assert main(["release", "--out", str(tmp_path), "--speed", "-3"]) == 2
     assert "speed" in capsys.readouterr().err
+
+
+def test_ground_wind_swing_amplitude_is_three_sigma_of_the_lift_response():
+    """The constrained-mode start of the default vehicle is its launcher mode at 3 times
+    the rms modal coordinate of the ground-wind lift response (same wind)."""
+    from loads.ground_wind import ground_wind_loads
+    from loads.release import launch_in_wind
+    from loads.vehicle import default_vehicle
+
+    v = default_vehicle()
+    st = launch_in_wind(v, n_modes=4, constrained_modes=1, duration=0.05)
+    start = st.starts[1]
+    j = int(start.name.split()[2]) - 1
+    n = st.launcher_modes.n
+    gw = ground_wind_loads(v, st.wind.profile, n_modes=n)
+    rms = np.sqrt(gw.lift.covariance.c0[j, j])
+    # the start is that mode scaled: its modal coordinate is +-3 rms
+    md = st.launcher_modes
+    q = md.vectors[:, j] @ (assemble_model(v.configuration("launcher").model,
+                                           st.system.patterns[0].stations()).mass
+                            @ start.displacement)
+    assert abs(q) == pytest.approx(3 * rms, rel=1e-10)

@@ -116,10 +116,12 @@ x = 5 m the peak is about {table[1]:.0f} times the pre-release moment undamped.
 (4) 2 % damping lowers the forward peaks by about 30 %, because they occur a few cycles
 after release, when the modes come into phase.
 
-Constrained-mode starts (the vortex-shedding swing) are run with each launcher mode bent
-so that its base moment equals the steady drag's; scale their peaks by the real amplitude
-ratio from the ground-wind analysis. They are not in the table: see
-`missile-dynamics release`.
+(5) Constrained-mode starts (seed: release at the top of each wind-induced swing): each
+launcher bending mode at 3 times its rms modal coordinate under the vortex-shedding lift
+of the same wind (loads.ground_wind, fully correlated), released at rest in the lift
+plane, where no steady load acts. For this vehicle they are small beside the drag start
+(last columns): the shedding frequency at 27 m/s on the 3 m body, about 1.8 Hz, lies
+between the rocking mode on the launcher (0.99 Hz) and the first bending mode (3.8 Hz).
 """
     return Section("Launch in a wind (seed sec. 5.2, Figs. 19-20)", text, checks,
                    (table[0],), (path,))
@@ -128,7 +130,9 @@ ratio from the ground-wind analysis. They are not in the table: see
 def _table(study, peak_exact):
     rows = [["x (m)", "pre-release |M| (kN m)", f"expansion, {N_MODES} modes",
              "peak, N = 5", "N = 6", "N = 8", f"N = {N_MODES}", f"N = {N_MODES}, "
-             f"zeta = {ZETA:g}", f"all modes, zeta = {ZETA:g}"]]
+             f"zeta = {ZETA:g}", f"all modes, zeta = {ZETA:g}"]
+            + [f"swing of {s.name.split(', ')[0].replace('launcher ', '')}, zeta = {ZETA:g}"
+               for s in study.starts[1:]]]
     r0 = study.response("steady wind", 0.0)
     rz = study.response("steady wind", ZETA)
     x_nodes = study.element_x[:, 0]
@@ -142,5 +146,7 @@ def _table(study, peak_exact):
                      f"{abs(r0.expansion_moment[-1][e, 0]) / 1e3:.1f}"]
                     + [f"{r0.peak_moment[k - 1][e, 0] / 1e3:.1f}" for k in (5, 6, 8, N_MODES)]
                     + [f"{rz.peak_moment[-1][e, 0] / 1e3:.1f}",
-                       f"{peak_exact[e, 0] / 1e3:.1f}"])
+                       f"{peak_exact[e, 0] / 1e3:.1f}"]
+                    + [f"{study.response(st.name, ZETA).peak_moment[-1][e, 0] / 1e3:.2f}"
+                       for st in study.starts[1:]])
     return markdown_table(rows), ratio5
