@@ -44,6 +44,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import trapezoid  # numpy < 2 has no np.trapezoid
 from scipy.special import erf
 
 from fem.errors import InputError
@@ -125,7 +126,7 @@ class StrouhalSpectrum:
                                  "Strouhal numbers must be finite, >= 0 and increasing")
             if not (np.all(np.isfinite(f)) and np.all(f >= 0)):
                 raise InputError("table_f", self.table_f, "spectrum values must be >= 0")
-            if np.trapezoid(f, s) <= 0:
+            if trapezoid(f, s) <= 0:
                 raise InputError("table_f", self.table_f, "spectrum has zero area")
 
     @classmethod
@@ -147,7 +148,7 @@ class StrouhalSpectrum:
         s = np.asarray(s, float)
         if self.tabulated:
             ts, tf = np.asarray(self.table_s), np.asarray(self.table_f)
-            return np.interp(s, ts, tf, left=0.0, right=0.0) / np.trapezoid(tf, ts)
+            return np.interp(s, ts, tf, left=0.0, right=0.0) / trapezoid(tf, ts)
         s0, b = self.strouhal, self.bandwidth
         area = 0.5 * (1.0 + erf(1.0 / b))  # Gaussian mass on S >= 0
         f = np.exp(-(((1.0 - s / s0) / b) ** 2)) / (np.sqrt(np.pi) * b * s0 * area)

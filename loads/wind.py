@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import trapezoid  # numpy < 2 has no np.trapezoid
 
 from fem.errors import InputError
 
@@ -127,7 +128,7 @@ class WindLoading:
 
     def total_drag(self) -> float:
         """Resultant steady drag force (N), trapezoidal like the consistent loads."""
-        return float(np.trapezoid(self.drag, self.x))
+        return float(trapezoid(self.drag, self.x))
 
 
 def wind_loading(model, profile: WindProfile, base_station: float, base_height: float,
