@@ -332,23 +332,36 @@ def _blocked_recurrence(
 
 def _local_responses(solver: ModalTransient, blocks, forces, q0, v0) -> None:
     """``x_{j+1} = Phi x_j + g_s p_j + g_e p_{j+1}`` within every block at once, block 0
-    from the initial state and the others from rest."""
+    from the initial state and the others from rest.
+
+    The force terms ``g_s p_j + g_e p_{j+1}`` do not depend on the state: they are
+    written for the whole record first, in bulk, so the sequential loop is left with
+    the free propagation ``Phi x_j`` (4 multiply-adds per step instead of 7).
+    """
     (f11, f12), (f21, f22) = solver.transition.transpose(1, 2, 0)
     (s_q, s_v), (e_q, e_v) = solver.load_start.T, solver.load_end.T
     bq, bv = blocks
     p_start, p_end = forces
-    prev_q, prev_v = np.zeros(bq.shape[::2]), np.zeros(bq.shape[::2])
+    n_blocks, L, n_modes = bq.shape
+    chunk = max(1, _BLOCK_SLICE * 16 // max(n_blocks * n_modes, 1))  # ~2 MB temporaries
+    tmp_big = np.empty((n_blocks, min(chunk, L), n_modes))
+    for j0 in range(0, L, chunk):
+        sl = slice(j0, min(j0 + chunk, L))
+        t = tmp_big[:, : sl.stop - sl.start]
+        for out, c_s, c_e in ((bq[:, sl], s_q, e_q), (bv[:, sl], s_v, e_v)):
+            np.multiply(c_s, p_start[:, sl], out=out)
+            np.multiply(c_e, p_end[:, sl], out=t)
+            out += t
+    prev_q, prev_v = np.zeros((n_blocks, n_modes)), np.zeros((n_blocks, n_modes))
     prev_q[0], prev_v[0] = q0, v0
     tmp = np.empty_like(prev_q)
-    for j in range(bq.shape[1]):
+    for j in range(L):
         if j:
             prev_q, prev_v = bq[:, j - 1], bv[:, j - 1]
-        for out, c_q, c_v, c_s, c_e in ((bq[:, j], f11, f12, s_q, e_q),
-                                        (bv[:, j], f21, f22, s_v, e_v)):
-            np.multiply(c_s, p_start[:, j], out=out)
-            _add_product(out, c_e, p_end[:, j], tmp)
-            _add_product(out, c_q, prev_q, tmp)
-            _add_product(out, c_v, prev_v, tmp)
+        _add_product(bq[:, j], f11, prev_q, tmp)
+        _add_product(bq[:, j], f12, prev_v, tmp)
+        _add_product(bv[:, j], f21, prev_q, tmp)
+        _add_product(bv[:, j], f22, prev_v, tmp)
 
 
 def _block_starts(transition: np.ndarray, blocks) -> tuple[np.ndarray, np.ndarray]:
