@@ -3,6 +3,7 @@
 
 from validation.cases import (
     axial_loads,
+    flight_dynamics,
     ground_winds,
     launch_in_wind,
     longitudinal,
@@ -29,4 +30,5 @@ CASES = [
     launch_in_wind,
     ground_winds,
     shock_spectra,
+    flight_dynamics,
 ]

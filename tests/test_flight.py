@@ -1,0 +1,336 @@
+"""In-flight coupled model (loads.flight*): closed forms, independent integration, mode
+acceleration against mode displacement, rms by Lyapunov, bad input, CLI."""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.linalg import solve_continuous_lyapunov
+
+from beams import StickModel
+from fem.errors import InputError
+from loads.actuator import Actuator, RateDamping
+from loads.flight import ControlSystem, build, flight_model, read_control
+from loads.flight_response import discrete_gust, gust_response, random_gust_loads
+from loads.flight_stability import stability
+from loads.gust import FlightCondition
+from loads.spectra import GustSpectrum
+from loads.vehicle import default_vehicle, default_vehicle_path
+
+COND = FlightCondition()  # the default max-q condition: t = 60 s, 350 m/s, 0.44 kg/m^3
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return default_vehicle()
+
+
+@pytest.fixture(scope="module")
+def fm(vehicle):
+    # 4 slosh modes + first bending: enough to exercise every coupling, and fast.
+    return flight_model(vehicle, n_modes=5)
+
+
+def rigid_cubic(m):
+    """Uncontrolled rigid vehicle, eqs 14, 15, 17 with delta = 0, q = 0 (derived by hand):
+    (M s + N/V) v + (N + T) theta = 0 and (N l_a / V) v - (I s^2 - N l_a) theta = 0 give
+    s^3 + N/(M V) s^2 - mu_a s + mu_a T/(M V) = 0."""
+    MV = m.mass * m.condition.velocity
+    return np.roots([1.0, m.normal_force / MV, -m.mu_alpha, m.mu_alpha * m.thrust / MV])
+
+
+def test_rigid_body_equations_give_the_closed_form_divergence_roots(fm):
+    # The rigid partition (y, theta) of the assembled second-order matrices with the
+    # modes and the engine frozen: its roots are the cubic's plus y's exact zero.
+    Mz, Kz, Cz = (a[:2, :2] for a in (fm.mass_matrix, fm.stiffness, fm.damping))
+    A = np.block([[np.zeros((2, 2)), np.eye(2)],
+                  [-np.linalg.solve(Mz, Kz), -np.linalg.solve(Mz, Cz)]])
+    got = np.sort_complex(np.linalg.eigvals(A))
+    want = np.sort_complex(np.append(rigid_cubic(fm), 0.0))
+    # round-off only: 4x4 eigenproblem of O(1) entries
+    np.testing.assert_allclose(got, want, atol=1e-9 * fm.mu_alpha)
+    # Simplest form: the statically unstable missile diverges at +-sqrt(mu_alpha). The
+    # drift terms a = N/(M V), b = T/(M V) move both roots by -(a + b)/2 and leave a slow
+    # drift root at b, to first order in (a + b) / sqrt(mu_alpha) = 0.06; the second-order
+    # remainder is below (a + b)^2.
+    MV = fm.mass * fm.condition.velocity
+    a_, b_ = fm.normal_force / MV, fm.thrust / MV
+    roots = np.sort(rigid_cubic(fm).real)
+    first_order = np.array([-np.sqrt(fm.mu_alpha), b_, np.sqrt(fm.mu_alpha)])
+    first_order[[0, 2]] -= (a_ + b_) / 2
+    np.testing.assert_allclose(roots, first_order, atol=(a_ + b_) ** 2)
+    # mu_alpha from its definition: N_alpha (x_cg - x_cp) / I, cp forward of the CG.
+    assert fm.center_of_pressure < fm.cg
+    np.testing.assert_allclose(fm.mu_alpha, fm.normal_force * (fm.cg - fm.center_of_pressure)
+                               / fm.inertia, rtol=1e-12)
+
+
+def test_slender_body_normal_force_is_two_q_s(fm):
+    # Munk: int 2 q dS/dx = 2 q S_max (telescoping; exact).
+    np.testing.assert_allclose(fm.normal_force, 2 * COND.dynamic_pressure * np.pi * 3.0**2 / 4,
+                               rtol=1e-12)
+
+
+def stiff_rigid_vehicle(Kt=1.5, KR=0.8):
+    """Very stiff tube with the default nose profile, a 1 kg engine and a stiff servo."""
+    st = [0.0, 1.5, 3.5, 30.0]
+    model = StickModel(stations=st, EI=1e15, KAG=1e15, rhoA=2500.0, rhoI=50.0,
+                       diameter=[1.0, 2.3, 3.0], elements_per_bay=3)
+    model = model.add_mass(28.6, 1.0, 0.1, "engine")
+    act = Actuator(loop_gain=1e4, valve_delay=0.0, stiffness=1e9, fluid_volume=0.0)
+    ctrl = ControlSystem(gyro_station=10.0, attitude_gain=Kt, rate_gain=KR,
+                         compensation=((1.0,), (1.0,)), actuator=act,
+                         engine_damping=2 * 0.7 * np.sqrt(1e9 * 0.74))
+    return build(model, 1.44e6, 27.8, COND, ctrl, n_modes=2)
+
+
+def test_stiff_actuator_rigid_vehicle_matches_classic_attitude_loop():
+    m = stiff_rigid_vehicle()
+    c = m.control
+    poles = np.asarray(m.closed_loop().poles())
+    slow = poles[np.argsort(np.abs(poles))][:3]
+    # Classic loop with drift, delta = (K_theta + K_R s) theta, derived by hand:
+    # det [[M s + N/V, N + T + T_c (Kt + KR s)], [M_a / V, I s^2 + M_a + T_c l_c (Kt + KR s)]]
+    N, V, M, I, T = m.normal_force, m.condition.velocity, m.mass, m.inertia, m.thrust
+    Ma, lc = m.aero_moment, m.gimbal - m.cg
+    K = np.poly1d([c.rate_gain, c.attitude_gain])
+    det = (np.poly1d([M, N / V]) * (np.poly1d([I, 0, Ma]) + T * lc * K)
+           - (Ma / V) * (N + T + T * K))
+    want = det.roots
+    # The servo's lag 1/omega_a = 1e-4 s, the engine's own dynamics and the bending modes
+    # at > 3000 rad/s shift the roots by O(|s| / 1e4) ~ 2e-4 relative: allow 2e-3.
+    for s in want:
+        assert np.min(np.abs(slow - s)) <= 2e-3 * max(abs(s), 1.0)
+    # And the textbook quadratic s^2 + mu_c K_R s + mu_c K_theta - mu_alpha = 0 (no drift)
+    # is the same pair to O(N / (M V)) = 0.014 1/s plus the drift's (T / M V) share.
+    quad = np.roots([1.0, m.mu_c * c.rate_gain, m.mu_c * c.attitude_gain - m.mu_alpha])
+    tol = (N + T) / (M * V)
+    for s in quad:
+        assert np.min(np.abs(slow - s)) <= tol
+
+
+def independent_rhs(m):
+    """The coupled equations written again from the model's documented parameters (module
+    docstring of loads.flight), in second-order form, with the low-pass compensation and
+    the servo as explicit ODEs: returns f(t, x, alpha_g)."""
+    N = m.n_modes
+    e, c, act = m.engine, m.control, m.control.actuator
+    V, T, Tc = m.condition.velocity, m.thrust, m.thrust * m.control.swivel_fraction
+    nz = N + 3
+    M = np.zeros((nz, nz))
+    M[0, 0], M[1, 1] = m.mass, m.inertia
+    M[2:2 + N, 2:2 + N] = np.eye(N)
+    cn = e.mass * e.offset * m.phi_e + e.inertia * m.psi_e
+    col = np.concatenate([[e.mass * e.offset, e.inertia + e.mass * e.offset
+                           * (m.engine_x - m.cg)], cn, [e.gimbal_inertia]])
+    M[:, -1] = col
+    M[-1, :] = col
+    num, den = (np.asarray(v, float) for v in c.compensation)
+    wf2 = den[-1] / den[0]
+    two_zw = den[1] / den[0]
+    gain = num[-1] / den[0]
+    kc = act.compressibility
+    ax = T / m.mass
+
+    def f(t, x, alpha_g):
+        z, zd = x[:nz], x[nz:2 * nz]
+        da, w, xf, xfd = x[2 * nz:]
+        th, q, d = z[1], z[2:2 + N], z[-1]
+        v, thd, qd, dd = zd[0], zd[1], zd[2:2 + N], zd[-1]
+        aT = alpha_g(t) - th - v / V + m.a_n @ q
+        Fg = -Tc * d - T * (m.psi_g @ q)
+        Q = np.zeros(nz)
+        Q[0] = m.normal_force * aT + Fg - T * th
+        Q[1] = m.aero_moment * aT + (m.gimbal - m.cg) * Fg + T * (m.phi_g @ q)
+        Q[2:2 + N] = (m.aero_force * aT + m.phi_g * Fg - 2 * m.zeta * m.omega * qd
+                      - m.omega**2 * q)
+        Q[-1] = (act.stiffness * (da - d) - e.damping * dd - e.spring * d
+                 - e.mass * e.offset * ax * (d + m.psi_g @ q))
+        zdd = np.linalg.solve(M, Q)
+        th_fb, th_fb_rate = th + m.psi_gyro @ q, thd + m.psi_gyro @ qd
+        err = c.attitude_gain * th_fb + c.rate_gain * th_fb_rate
+        xfdd = gain * err - wf2 * xf - two_zw * xfd   # G_c = gain / (s^2 + 2zw s + w^2)
+        wd = (act.loop_gain * (xf - da) - w) / act.valve_delay
+        dad = (w + kc * dd) / (1 + kc)
+        return np.concatenate([zd, zdd, [dad, wd, xfd, xfdd]])
+
+    return f, nz
+
+
+def test_state_space_response_matches_direct_integration(fm):
+    t = np.linspace(0.0, 1.5, 751)
+    r = gust_response(fm, "triangular", amplitude=9.0, length=120.0, duration=1.5, dt=0.002)
+    f, nz = independent_rhs(fm)
+
+    def ag(tt):
+        # the state-space solution holds the input linear between its samples: the same
+        # input here (the gust's corner at t_g / 2 falls between samples)
+        return np.interp(tt, r.t, r.alpha_g)
+
+    # DOP853 at rtol 1e-10: its error is far below the 1e-6 compared.
+    sol = solve_ivp(lambda tt, x: f(tt, x, ag), (0, 1.5), np.zeros(2 * nz + 4),
+                    method="DOP853", t_eval=t, rtol=1e-10, atol=1e-14,
+                    max_step=0.5 * 120.0 / 350.0 / 4)
+    assert sol.success
+    for name, got, k in (("theta", r.theta, 1), ("q1", r.q[0], 2), ("q5", r.q[4], 6),
+                         ("delta", r.delta, nz - 1)):
+        ref = sol.y[k]
+        # both solutions are exact to ~1e-9 of the peak: 1e-6 is round-off with margin
+        np.testing.assert_allclose(got, ref, atol=1e-6 * np.abs(ref).max(), err_msg=name)
+
+
+def test_mode_acceleration_converges_to_mode_displacement_with_many_modes(vehicle):
+    m = flight_model(vehicle, n_modes=40)
+    r = gust_response(m, duration=1.0, dt=0.002)
+    x = 19.5  # stage-1 intertank, between the concentrated engine loads and the CG
+    ma, md = r.at(x), r.at(x, "moment_displacement")
+    peak = np.abs(ma).max()
+    # With 40 modes the two sums agree: what is left is the static response of the modes
+    # above the 40th (above 300 Hz, far above the gust's band): within 1e-3 of the peak.
+    assert np.abs(ma - md).max() <= 1e-3 * peak
+    # Truncated to the first k modes of the same response, mode acceleration is much
+    # closer to the 40-mode answer than mode displacement (seed sec. 3.6).
+    md_modes, el = m.system.modes, m.system.elastic
+    from loads.recovery import _element_end
+
+    e, end = _element_end(r.element_x, x)
+    m_n = md_modes.moment[e, end, el]
+    w = m.omega[:, None]
+    dyn = (r.qdd + 2 * m.zeta[:, None] * w * r.qd) / w**2
+    for k in (6, 8):
+        ma_k = r.moment_static[e, end] - m_n[:k] @ dyn[:k]
+        md_k = m_n[:k] @ r.q[:k]
+        assert np.abs(ma_k - ma).max() < 0.25 * np.abs(md_k - ma).max()
+
+
+def test_rms_gust_alpha_matches_lyapunov_with_dryden_filter(fm):
+    import control as ct
+
+    spec = GustSpectrum("dryden", sigma=3.0, scale_length=533.4)
+    rr = random_gust_loads(fm, spec, cutoff=np.inf)
+    V = fm.condition.velocity
+    # Dryden transverse as a shaping filter of unit one-sided white noise (per rad/s):
+    # H = sigma sqrt(L/(pi V)) (1 + sqrt(3) (L/V) s) / (1 + (L/V) s)^2, then / V for alpha.
+    tau = spec.scale_length / V
+    k = spec.sigma * np.sqrt(spec.scale_length / (np.pi * V)) / V
+    filt = ct.tf([k * np.sqrt(3) * tau, k], [tau**2, 2 * tau, 1.0])
+    cl = fm.closed_loop()
+    i = list(cl.output_labels).index("alpha_T")
+    sys = ct.series(ct.ss(filt), ct.ss(cl.A, cl.B[:, :1], cl.C[i:i + 1], cl.D[i:i + 1, :1]))
+    # One-sided unit PSD per rad/s = two-sided 1/2 per rad/s: covariance rate pi.
+    X = solve_continuous_lyapunov(sys.A, -np.pi * sys.B @ sys.B.T)
+    rms = float(np.sqrt((sys.C @ X @ sys.C.T).item()))
+    # The quadrature resolves every resonance (loads.random_response); 1e-3 relative.
+    np.testing.assert_allclose(rr.rms_alpha_T, rms, rtol=1e-3)
+
+
+def test_default_design_is_stable_and_margins_are_reported(fm):
+    tab = stability(fm)
+    assert tab.stable and not tab.compensation_unstable
+    assert tab.open_loop_unstable >= 1  # statically unstable airframe
+    bands = {b.band: b for b in tab.margins}
+    assert bands["bending"].stabilization == "gain" and bands["bending"].peak_gain_db < -6
+    assert bands["rigid"].phase_margins_deg and min(bands["rigid"].phase_margins_deg) > 30
+    # pole damping from the pole itself
+    for p in tab.poles:
+        np.testing.assert_allclose(p.damping, -p.s.real / abs(p.s), rtol=1e-12)
+    assert json.dumps(tab.as_json())
+
+
+def test_eq22_and_eq23_differ_only_in_the_engine_row(vehicle):
+    a = flight_model(vehicle, n_modes=5)
+    b = flight_model(vehicle, control=replace(ControlSystem(), swivel_equation="eq22"),
+                     n_modes=5)
+    np.testing.assert_array_equal(a.mass_matrix[:-1], b.mass_matrix[:-1])
+    assert np.all(b.mass_matrix[-1, :-1] == 0) and np.any(a.mass_matrix[-1, :-1] != 0)
+    # eq 23's mass matrix is symmetric (one kinetic energy)
+    np.testing.assert_array_equal(a.mass_matrix, a.mass_matrix.T)
+
+
+def test_rate_damping_describing_band():
+    law = RateDamping(1.0, rate=0.02, recovery=0.1)
+    lo, hi = law.negative_band()
+    # equivalent damping of r = R sin(phi): (1 / (pi R)) int tau_d(R sin) sin dphi
+    phi = np.linspace(0, 2 * np.pi, 4001)[:-1]
+    for R, sign in ((0.99 * lo, 1), (0.5 * (lo + hi), -1), (1.01 * hi, 1)):
+        beq = np.mean(law.torque(R * np.sin(phi)) * np.sin(phi)) * 2 / R
+        assert np.sign(beq) == sign
+
+
+def test_default_control_table_reads_back_as_the_defaults(tmp_path):
+    assert read_control(default_vehicle_path()) == ControlSystem()
+    p = tmp_path / "v.toml"
+    p.write_text("[control]\nattitude_gain = 2.0\nbogus = 1\n")
+    with pytest.raises(InputError, match="bogus"):
+        read_control(p)
+
+
+def test_bad_input(vehicle):
+    unstable = ((1.0,), (1.0, -2.0))  # pole at +2
+    with pytest.raises(InputError, match="compensation"):
+        ControlSystem(compensation=unstable)
+    c = ControlSystem(compensation=((1.0,), (0.1, -1.0)),  # pole at +10, on purpose
+                      accept_unstable_compensation=True)
+    tab = stability(flight_model(vehicle, control=c, n_modes=1))
+    assert tab.compensation_unstable and not tab.stable
+    assert "WARNING" in tab.text()
+    with pytest.raises(InputError, match="gyro_station"):
+        flight_model(vehicle, control=ControlSystem(gyro_station=45.0), n_modes=1)
+    bare = StickModel(stations=[0.0, 30.0], EI=1e10, KAG=1e10, rhoA=100.0, rhoI=1.0)
+    bare = bare.add_mass(28.6, 100.0, 1.0)
+    with pytest.raises(InputError, match="aerodynamic data"):
+        build(bare, 1e6, 27.8, COND, ControlSystem(gyro_station=10.0), n_modes=1)
+    with pytest.raises(InputError, match="gimbal"):
+        build(bare.add_mass(10.0, 1.0), 1e6, 29.5, COND, ControlSystem(gyro_station=10.0))
+    with pytest.raises(InputError, match="compensation"):
+        ControlSystem(compensation=((1.0, 0.0, 0.0), (1.0, 1.0)))  # improper
+    with pytest.raises(InputError, match="shape"):
+        discrete_gust("square", 9.0, 60.0, 350.0, np.zeros(3))
+    with pytest.raises(InputError):
+        Actuator(loop_gain=-1.0)
+
+
+def test_cli_flight_json_and_files(tmp_path, capsys, fm):
+    from loads.cli import main
+
+    assert main(["flight", "--json", "--out", str(tmp_path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["stable"] is True
+    for name in ("flight_poles.csv", "flight_gust_peaks.csv", "flight_gust.csv",
+                 "flight_gust.png", "flight_loop.png"):
+        assert (tmp_path / name).stat().st_size > 0
+    # The rigid-body pole of the JSON table is the API's (10 modes in the CLI).
+    api = stability(flight_model(default_vehicle(), n_modes=10))
+    rigid = [p for p in data["poles"] if p["label"] == "rigid body" and p["imag"] > 0]
+    ref = [p for p in api.poles if p.label == "rigid body" and p.s.imag > 0]
+    np.testing.assert_allclose(rigid[0]["real"], ref[0].s.real, rtol=1e-9)
+
+
+def test_negative_hydraulic_damping_gives_a_limit_cycle_near_first_bending(vehicle):
+    # The validation case's example (soft servo, engine resonance near the first bending
+    # mode), with 5 modes and 4 s to keep it fast.
+    from loads.flight_response import limit_cycle
+
+    act = Actuator(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
+    m = flight_model(vehicle, control=ControlSystem(actuator=act, engine_damping=9e4),
+                     n_modes=5)
+    t = np.arange(0.0, 4.0, 0.002)
+    ag = discrete_gust("1-cosine", 9.0, 60.0, m.condition.velocity, t)
+    lin = gust_response(m, duration=4.0)
+    law = RateDamping(9e4, rate=0.5 * np.abs(lin.delta_rate).max(), recovery=0.2)
+    lc = limit_cycle(m, law, ag, t)
+    # seed sec. 4.1: "near the first bending frequency"; 10 % band
+    assert abs(lc.frequency_hz / lc.first_bending_hz - 1) < 0.1
+    # sustained: from the second after the gust to the last second the engine-rate
+    # amplitude holds with the nonlinear damper (a cycle) and decays with the linear one;
+    # the cycle's amplitude lies beyond the damper's negative band (describing function)
+    def amp(rate, tt, a, b):
+        return np.abs(rate[(tt >= a) & (tt < b)]).max()
+
+    assert amp(lc.delta_rate, lc.t, 3, 4) > 0.9 * amp(lc.delta_rate, lc.t, 0.5, 1.5)
+    assert amp(lin.delta_rate, lin.t, 3, 4) < 0.5 * amp(lin.delta_rate, lin.t, 0.5, 1.5)
+    assert lc.rate_amplitude > lc.describing_band[1]
+    with pytest.raises(InputError, match="damping"):
+        limit_cycle(m, RateDamping(1e4, rate=0.01, recovery=0.2), ag, t)

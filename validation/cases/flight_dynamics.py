@@ -1,0 +1,224 @@
+"""In-flight coupled dynamics of the default vehicle at max q (seed 001 secs. 3-4):
+stability table, 1-cosine gust response by mode acceleration, rms gust loads, and a
+limit cycle from negative hydraulic damping (Fig. 12's moment ratio)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from loads.actuator import Actuator, RateDamping
+from loads.flight import ControlSystem, flight_model
+from loads.flight_response import discrete_gust, gust_response, limit_cycle, random_gust_loads
+from loads.flight_stability import stability
+from loads.vehicle import default_vehicle
+from validation.report import FIGURES, Check, Section, markdown_table
+
+#: Limit-cycle example: a softer servo (engine resonance on the actuator near the first
+#: bending mode, as in the seed's case) whose linear design is stable, with the damping
+#: law of loads.actuator.RateDamping (threshold at half the gust's peak engine rate).
+LC_ACTUATOR = Actuator(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
+LC_DAMPING = 9.0e4
+LC_RECOVERY = 0.2
+#: Stations of the moment table (m): equipment bay, separation plane, gyro, stage-1
+#: intertank, stage-1 LOX tank.
+STATIONS = (4.25, 11.0, 15.0, 19.5, 25.0)
+
+
+def run(fast: bool = False) -> Section:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    vehicle = default_vehicle()
+    fm = flight_model(vehicle, n_modes=10, stations=STATIONS)
+    tab = stability(fm)
+    gust = gust_response(fm)
+    rnd = random_gust_loads(fm)
+    checks = [_rigid_check(fm), Check(
+        "closed loop stable: min over poles of -Re s (1/s)",
+        float(-max(p.s.real for p in tab.poles)), 0.0, 0.0,
+        "every closed-loop pole in the left half-plane", kind="min")]
+    bands = {b.band: b for b in tab.margins}
+    checks.append(Check("bending loop gain-stabilized: minus the peak loop gain (dB), "
+                        "at least 6 dB",
+                        -bands["bending"].peak_gain_db, 6.0, 0.0,
+                        "6 dB: the usual minimum gain margin of a gain-stabilized mode",
+                        kind="min"))
+    notes = []
+    figs = [_gust_figure(fm, gust)]
+    rows = [["station x (m)", "peak M_T (kN m)", "peak M_R", "peak M_F", "rms, Dryden 3 m/s"]]
+    for x in STATIONS:
+        rows.append([f"{x:g}", f"{np.abs(gust.at(x)).max() / 1e3:.1f}",
+                     f"{np.abs(gust.at(x, 'moment_static')).max() / 1e3:.1f}",
+                     f"{np.abs(gust.at(x, 'moment_dynamic')).max() / 1e3:.1f}",
+                     f"{_rms_at(rnd, x) / 1e3:.1f}"])
+    tables = [_pole_table(tab), _margin_table(tab), markdown_table(rows)]
+    if not fast:
+        checks += [_axial_check(vehicle), _ma_md_check(vehicle),
+                   _rms_convergence_check(vehicle, rnd)]
+        lc, lc_checks, lc_table, lc_fig = _limit_cycle(vehicle)
+        checks += lc_checks
+        tables.append(lc_table)
+        figs.append(lc_fig)
+        notes.append(f"Limit cycle: {lc.frequency_hz:.2f} Hz against the first bending "
+                     f"mode at {lc.first_bending_hz:.2f} Hz; engine-rate amplitude "
+                     f"{lc.rate_amplitude:.4f} rad/s (negative equivalent damping between "
+                     f"{lc.describing_band[0]:.4f} and {lc.describing_band[1]:.4f} rad/s).")
+    text = f"""
+The coupled linear model of `loads.flight` (rigid pitch and drift, 4 slosh and 6 bending
+modes with the engine clamped, swiveling engines with eq 23, hydraulic servo with valve
+lag and oil compressibility, gyros at x = {fm.control.gyro_station:g} m, K_theta =
+{fm.control.attitude_gain:g}, K_R = {fm.control.rate_gain:g} s, second-order low-pass
+compensation) of the default vehicle at max q (t = 60 s, 350 m/s, q =
+{fm.condition.dynamic_pressure / 1e3:.2f} kPa). The airframe is statically unstable
+(mu_alpha = {fm.mu_alpha:.3f} 1/s^2: slender-body lift on the nose only). Tables: the
+closed-loop poles (each labelled by the uncoupled pole it grew from), the margins of the
+loop broken at the actuator command per band (python-control crossings; a phase margin is
+python-control's 180 deg + phase at the crossing, wrapped: its magnitude is the distance
+to -1), and the bending moments of a 9 m/s, 60 m 1-cosine gust (mode acceleration: M_T =
+M_R + M_F, seed eq 24) with the rms moments in Dryden turbulence (sigma 3 m/s, L 533 m)
+through the closed loop, integrated up to the highest mode kept.
+The gust's length makes its duration (0.17 s) close to the first bending period, so the
+dynamic moment M_F is of the order of the pseudostatic M_R here, unlike the seed's
+triangular-gust example (M_F < 5 % of M_R), where the gust was long.
+"""
+    return Section("In-flight coupled dynamics and gust loads (seed secs. 3-4, Figs. 10-14)",
+                   text, tuple(checks), tuple(tables), tuple(figs), tuple(notes))
+
+
+def _rigid_check(fm) -> Check:
+    """The uncontrolled rigid partition against the closed-form cubic."""
+    Mz, Kz, Cz = (a[:2, :2] for a in (fm.mass_matrix, fm.stiffness, fm.damping))
+    A = np.block([[np.zeros((2, 2)), np.eye(2)],
+                  [-np.linalg.solve(Mz, Kz), -np.linalg.solve(Mz, Cz)]])
+    got = float(np.max(np.linalg.eigvals(A).real))
+    MV = fm.mass * fm.condition.velocity
+    want = float(np.max(np.roots([1.0, fm.normal_force / MV, -fm.mu_alpha,
+                                  fm.mu_alpha * fm.thrust / MV]).real))
+    return Check("divergence root of the uncontrolled rigid vehicle (1/s) vs the cubic "
+                 "s^3 + N/(MV) s^2 - mu_a s + mu_a T/(MV)", got, want, 1e-9,
+                 "round-off of a 4x4 eigenproblem")
+
+
+def _axial_check(vehicle) -> Check:
+    """Free-free first bending frequency with the follower thrust vs without axial load."""
+    cfg = vehicle.configuration("flight", 60.0)
+    with_ax = cfg.modes(8)
+    without = cfg.model.modes(8, axial_acceleration=0.0)
+    b = [i for i, k in enumerate(without.kind) if k == "bending"][0]
+    return Check("first bending: frequency without axial load / with follower thrust",
+                 float(without.frequency[b] / with_ax.frequency[b]), 1.0, 0.02,
+                 "the coupled model drops the axial load from the modes; seed Fig. 4 "
+                 "quotes ~1 % in free flight")
+
+
+def _rms_convergence_check(vehicle, rnd) -> Check:
+    fine = random_gust_loads(flight_model(vehicle, n_modes=20, stations=STATIONS))
+    return Check("peak rms gust moment (Dryden), 10 modes / 20 modes",
+                 float(rnd.rms_moment.max() / fine.rms_moment.max()), 1.0, 1e-2,
+                 "integrated up to the highest mode kept (loads.flight_response): the "
+                 "answer must not depend on the truncation")
+
+
+def _ma_md_check(vehicle) -> Check:
+    m = flight_model(vehicle, n_modes=40)
+    r = gust_response(m, duration=1.0)
+    x = 19.5
+    ma, md = r.at(x), r.at(x, "moment_displacement")
+    return Check("gust moment at x = 19.5 m, 40 modes: max abs(M_MA - M_MD) / max abs(M_MA)",
+                 float(np.abs(ma - md).max() / np.abs(ma).max()), 0.0, 1e-3,
+                 "mode displacement converges to mode acceleration as modes are added; "
+                 "what is left is the static response of the modes above the 40th",
+                 kind="abs")
+
+
+def _limit_cycle(vehicle):
+    ctrl = ControlSystem(actuator=LC_ACTUATOR, engine_damping=LC_DAMPING)
+    fm = flight_model(vehicle, control=ctrl, n_modes=10)
+    t = np.arange(0.0, 8.0, 0.002)
+    ag = discrete_gust("1-cosine", 9.0, 60.0, fm.condition.velocity, t)
+    lin = gust_response(fm, duration=8.0)
+    law = RateDamping(LC_DAMPING, rate=0.5 * float(np.abs(lin.delta_rate).max()),
+                      recovery=LC_RECOVERY)
+    lc = limit_cycle(fm, law, ag, t)
+    checks = [Check("limit-cycle frequency / first bending frequency", lc.frequency_hz
+                    / lc.first_bending_hz, 1.0, 0.1,
+                    "seed sec. 4.1: the limit cycle was near the first bending frequency")]
+    rows = [["x / L", "M_LC / M_D"]]
+    L = fm.system.modes.x[-1]
+    xs = lc.element_x[:, 0]
+    for f in np.linspace(0.0, 0.9, 10):
+        e = int(np.argmin(np.abs(xs - f * L)))
+        rows.append([f"{xs[e] / L:.2f}", f"{lc.ratio[e, 0]:.3f}"])
+    return lc, checks, markdown_table(rows), _lc_figure(lc, L)
+
+
+def _rms_at(rnd, x: float) -> float:
+    e = int(np.argmin(np.abs(rnd.element_x[:, 0] - x)))
+    return float(rnd.rms_moment[e, 0])
+
+
+def _pole_table(tab) -> str:
+    rows = [["pole", "Re s (1/s)", "Im s (rad/s)", "f (Hz)", "damping"]]
+    for p in tab.poles:
+        rows.append([p.label, f"{p.s.real:.4f}", f"{p.s.imag:.4f}", f"{p.frequency_hz:.3f}",
+                     f"{p.damping:.4f}"])
+    return markdown_table(rows)
+
+
+def _margin_table(tab) -> str:
+    rows = [["band", "stabilized", "peak dB", "gain margins dB @ rad/s",
+             "phase margins deg @ rad/s"]]
+    for m in tab.margins:
+        gm = ", ".join(f"{g:.1f} @ {w:.2f}" for g, w in zip(m.gain_margins_db,
+                                                           m.phase_crossings)) or "-"
+        pm = ", ".join(f"{p:.1f} @ {w:.2f}" for p, w in zip(m.phase_margins_deg,
+                                                           m.gain_crossings)) or "-"
+        rows.append([m.band, m.stabilization, f"{m.peak_gain_db:.1f}", gm, pm])
+    return markdown_table(rows)
+
+
+def _gust_figure(fm, g):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(2, 1, figsize=(6.4, 5.4), sharex=True)
+    ax[0].plot(g.t, np.degrees(g.alpha_g), label="alpha_g")
+    ax[0].plot(g.t, np.degrees(g.alpha_T), label="alpha_T")
+    ax[0].plot(g.t, np.degrees(g.delta), label="delta")
+    ax[0].set_ylabel("deg")
+    ax[0].legend(fontsize=7)
+    x = 15.0
+    ax[1].plot(g.t, g.at(x, "moment_static") / 1e3, label="M_R")
+    ax[1].plot(g.t, g.at(x, "moment_dynamic") / 1e3, label="M_F")
+    ax[1].plot(g.t, g.at(x) / 1e3, "k", lw=1, label="M_T")
+    ax[1].set_ylabel(f"kN m at x = {x:g} m")
+    ax[1].set_xlabel("t (s)")
+    ax[1].legend(fontsize=7)
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.suptitle("1-cosine gust at max q (cf. seed Figs. 13-14)", fontsize=9)
+    fig.tight_layout()
+    path = FIGURES / "flight_gust.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _lc_figure(lc, L):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(2, 1, figsize=(6.4, 5.4))
+    ax[0].plot(lc.t, lc.delta_rate)
+    ax[0].set_xlabel("t (s)")
+    ax[0].set_ylabel("engine rate (rad/s)")
+    ax[1].plot(lc.element_x[:, 0] / L, lc.ratio[:, 0])
+    ax[1].set_xlabel("x / L")
+    ax[1].set_ylabel("M_LC / M_D")
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.suptitle(f"limit cycle {lc.frequency_hz:.2f} Hz (first bending "
+                 f"{lc.first_bending_hz:.2f} Hz; cf. seed Fig. 12)", fontsize=9)
+    fig.tight_layout()
+    path = FIGURES / "flight_limit_cycle.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
