@@ -59,10 +59,7 @@ def _parser() -> argparse.ArgumentParser:
                        "wind (and from its constrained modes): free-free transient with the "
                        "drag still acting, peak moments by mode acceleration vs mode count.")
     _common(r)
-    r.add_argument("--speed", type=float, default=26.8224,
-                   help="mean wind speed in m/s at 10 m (default 26.8224 = 60 mph)")
-    r.add_argument("--exponent", type=float, default=1 / 7,
-                   help="power-law profile exponent (default 1/7; 0 = uniform)")
+    _wind(r, 1 / 7, "power-law profile exponent (default 1/7; 0 = uniform)")
     r.add_argument("--cd", type=float, default=0.55, help="steady drag coefficient (0.55)")
     r.add_argument("--zeta", type=float, default=0.02,
                    help="post-release modal damping run beside the undamped case (0.02)")
@@ -105,13 +102,7 @@ def _parser() -> argparse.ArgumentParser:
                        description="Steady drag and random vortex-shedding lift and drag "
                        "moments of the vehicle on its launcher, combined by seed eq. 46.")
     _common(g)
-    g.add_argument("--speed", type=float, default=26.8224,
-                   help="mean wind speed in m/s at the reference height (default 26.8224 = "
-                        "60 mph)")
-    g.add_argument("--exponent", type=float, default=0.0,
-                   help="power-law profile exponent (default 0: uniform, as seed Fig. 17)")
-    g.add_argument("--reference-height", type=float, default=10.0,
-                   help="height in m where --speed applies (default 10)")
+    _wind(g, 0.0, "power-law profile exponent (default 0: uniform, as seed Fig. 17)")
     g.add_argument("--zeta", type=float, default=0.01,
                    help="modal damping ratio of the launcher modes (default 0.01)")
     g.add_argument("--method", choices=("full", "diagonal", "miles"), default="full",
@@ -177,6 +168,15 @@ def _common(p: argparse.ArgumentParser) -> None:
                    help="print the main table as JSON on stdout instead of text")
 
 
+def _wind(p: argparse.ArgumentParser, exponent: float, exponent_help: str) -> None:
+    p.add_argument("--speed", type=float, default=26.8224,
+                   help="mean wind speed in m/s at the reference height (default 26.8224 = "
+                        "60 mph)")
+    p.add_argument("--exponent", type=float, default=exponent, help=exponent_help)
+    p.add_argument("--reference-height", type=float, default=10.0,
+                   help="height in m where --speed applies (default 10)")
+
+
 def _emit(result, as_json: bool) -> int:
     """Print an analysis result: its main table as JSON, or its text report."""
     if as_json:
@@ -218,7 +218,8 @@ def _release(args: argparse.Namespace) -> int:
     from loads.report_release import run_release
 
     return _emit(run_release(args.vehicle, args.out, args.speed, args.exponent, args.cd,
-                             args.zeta, args.n, args.constrained, args.duration), args.json)
+                             args.zeta, args.n, args.constrained, args.duration,
+                             args.reference_height), args.json)
 
 
 def _flight(args: argparse.Namespace) -> int:

@@ -99,7 +99,8 @@ class ReleaseRun:
 
 def run_release(vehicle_file: Path | None, out: Path, speed: float, exponent: float,
                 drag_coefficient: float, zeta: float, n_modes: int,
-                constrained_modes: int = 3, duration: float | None = None) -> ReleaseRun:
+                constrained_modes: int = 3, duration: float | None = None,
+                reference_height: float = 10.0) -> ReleaseRun:
     """Launch-in-a-wind study; writes ``release_envelope.csv`` and ``release.png``."""
     import matplotlib
 
@@ -107,7 +108,7 @@ def run_release(vehicle_file: Path | None, out: Path, speed: float, exponent: fl
     import matplotlib.pyplot as plt
 
     vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
-    profile = WindProfile(speed=speed, exponent=exponent)
+    profile = WindProfile(speed=speed, reference_height=reference_height, exponent=exponent)
     dampings = (0.0, zeta) if zeta > 0 else (0.0,)
     study = launch_in_wind(vehicle, profile, drag_coefficient, n_modes, dampings,
                            constrained_modes, duration)
