@@ -1,0 +1,142 @@
+"""Benchmark: shock response spectrum of 10^6 samples at 200 frequencies.
+
+Ours (:func:`loads.shock.srs`: one ramp-invariant ``lfilter`` per frequency plus the
+closed-form true peak between samples and after the record) side by side, in one run,
+with
+
+- the plain loop a user would write: Smallwood's absolute-acceleration filter
+  (REFERENCES.md) through ``scipy.signal.lfilter`` per frequency, largest |sample|;
+- pyyeti's ``srs`` (NASA's toolbox, 1.4.7) with its defaults (``ppc=12``,
+  Lanczos upsampling where a frequency has fewer than 12 points per cycle),
+  ``time="total"`` (primary and residual, like our maximax) and ``parallel="no"``
+  (one core, like ours; the machine is shared).
+
+Accuracy is measured on the 1 g, 11 ms half-sine at 10 kHz (Q = 10, 1 Hz to 2 kHz)
+against the independent closed form of the sampled pulse (sum of ramp responses,
+:func:`validation.cases.shock_spectra.ramp_reference`). Best of 5 after a warm-up, in
+interleaved rounds. The script prints; it never asserts.
+
+Single-threaded BLAS (``OPENBLAS_NUM_THREADS=1``, set here before numpy loads unless
+already set): every timed code is single-threaded, and on this shared 2-core machine
+OpenBLAS's thread pool made the batched 4x4 ``expm`` behind
+:class:`fem.transient.ModalTransient` (our filter coefficients, 200 frequencies) take
+0.5-1.6 s of wall and CPU time instead of 1.4 ms.
+
+Run from the repository root: ``python -m benchmarks.bench_shock``.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+from scipy import signal as sps  # noqa: E402
+
+from loads import shock  # noqa: E402
+
+N_SAMPLES, N_FREQ, RATE, Q = 1_000_000, 200, 10_000.0, 10.0
+
+
+def record(seed: int = 1) -> np.ndarray:
+    """Band-limited (2 kHz) Gaussian noise under a slow envelope, zero at the start."""
+    rng = np.random.default_rng(seed)
+    b, a = sps.butter(4, 2000.0 / (RATE / 2))
+    x = sps.lfilter(b, a, rng.standard_normal(N_SAMPLES))
+    t = np.arange(N_SAMPLES) / RATE
+    return x * np.sin(np.pi * t / t[-1]) ** 2
+
+
+def smallwood(f: float, rate: float, q: float) -> tuple[np.ndarray, np.ndarray]:
+    """Absolute-acceleration ramp-invariant filter (REFERENCES.md, Smallwood)."""
+    zeta = 1 / (2 * q)
+    w, dt = 2 * np.pi * f, 1 / rate
+    E = np.exp(-zeta * w * dt)
+    B = w * np.sqrt(1 - zeta**2) * dt
+    C, S = E * np.cos(B), E * np.sin(B)
+    return (np.array([1 - S / B, 2 * (S / B - C), E**2 - S / B]),
+            np.array([1.0, -2 * C, E**2]))
+
+
+def plain_loop(x: np.ndarray, freq: np.ndarray) -> np.ndarray:
+    out = np.empty(freq.size)
+    for i, f in enumerate(freq):
+        y = sps.lfilter(*smallwood(f, RATE, Q), x)
+        out[i] = max(y.max(), -y.min())
+    return out
+
+
+def interleaved(fns: dict, rounds: int = 5) -> dict[str, tuple[float, float, float, np.ndarray]]:
+    """Best wall time, best CPU time (``process_time``: robust to other processes on the
+    shared machine), median CPU-time ratio of the first entry to each, and the result.
+    One run of each per round, in alternating order, after a warm-up."""
+    out = {name: fn() for name, fn in fns.items()}  # warm-up
+    wall: dict[str, list[float]] = {name: [] for name in fns}
+    cpu: dict[str, list[float]] = {name: [] for name in fns}
+    names = list(fns)
+    for r in range(rounds):
+        for name in names if r % 2 == 0 else names[::-1]:
+            t0, c0 = time.perf_counter(), time.process_time()
+            out[name] = fns[name]()
+            cpu[name].append(time.process_time() - c0)
+            wall[name].append(time.perf_counter() - t0)
+    first = np.array(cpu[names[0]])
+    return {name: (min(wall[name]), min(cpu[name]),
+                   float(np.median(first / np.array(cpu[name]))), out[name])
+            for name in names}
+
+
+def accuracy() -> dict[str, float]:
+    """Max relative error of the maximax vs the closed form of the sampled half-sine."""
+    from validation.cases.shock_spectra import half_sine_samples, ramp_reference
+
+    a = half_sine_samples(RATE)
+    freq = np.geomspace(1.0, 2000.0, 40)
+    ref = np.array([ramp_reference(a, RATE, f, 1 / (2 * Q)).maximax for f in freq])
+    out = {"ours": float(np.max(np.abs(shock.srs(a, RATE, freq, Q).maximax / ref - 1)))}
+    out["plain loop (no residual)"] = float(np.max(np.abs(plain_loop(a, freq) / ref - 1)))
+    try:
+        from pyyeti import srs as ysrs
+    except ImportError:
+        return out
+    y_def = ysrs.srs(a, RATE, freq, Q, time="total", parallel="no")
+    out["pyyeti defaults"] = float(np.max(np.abs(y_def / ref - 1)))
+    y_fft = ysrs.srs(a, RATE, freq, Q, time="total", ppc=50, rolloff="fft", parallel="no")
+    out["pyyeti ppc=50 fft"] = float(np.max(np.abs(y_fft / ref - 1)))
+    return out
+
+
+def main() -> None:
+    x = record()
+    freq = np.geomspace(1.0, 1000.0, N_FREQ)
+    print(f"SRS of {N_SAMPLES:,} samples at {RATE:g} Hz, {N_FREQ} frequencies "
+          f"{freq[0]:g}-{freq[-1]:g} Hz, Q = {Q:g}, 5 interleaved rounds")
+    fns = {"ours": lambda: shock.srs(x, RATE, freq, Q).maximax,
+           "plain lfilter loop": lambda: plain_loop(x, freq)}
+    try:
+        from pyyeti import srs as ysrs
+    except ImportError:
+        print("  pyyeti not installed: peer skipped")
+    else:
+        fns["pyyeti srs (defaults)"] = lambda: ysrs.srs(x, RATE, freq, Q, time="total",
+                                                       parallel="no")
+    res = interleaved(fns)
+    ours = res["ours"][3]
+    print(f"  {'':24s} {'wall (s)':>9} {'CPU (s)':>8} {'ours/this CPU (median)':>23} "
+          f"{'max rel. diff to ours':>22}")
+    for name, (t, c, ratio, out) in res.items():
+        diff = "" if name == "ours" else f"{np.max(np.abs(out / ours - 1)):.2e}"
+        print(f"  {name:24s} {t:9.2f} {c:8.2f} {ratio:23.2f} {diff:>22}")
+    print("  (the plain loop takes sample peaks only and has no residual; pyyeti upsamples "
+          "where a frequency has < 12 points per cycle)")
+    print("Accuracy, 1 g 11 ms half-sine at 10 kHz, Q = 10, 1 Hz-2 kHz, max rel. error of "
+          "maximax vs the closed form of the sampled pulse:")
+    for name, err in accuracy().items():
+        print(f"  {name:24s} {err:.2e}")
+
+
+if __name__ == "__main__":
+    main()
