@@ -364,6 +364,7 @@ class Envelope:
     stations : (n,) m
     maximum, minimum : (n,) values
     max_case, min_case : (n,) names of the governing cases
+    cases : names of the cases enveloped (the successful ones that have this output)
     """
 
     output: str
@@ -372,6 +373,7 @@ class Envelope:
     minimum: np.ndarray
     max_case: tuple[str, ...]
     min_case: tuple[str, ...]
+    cases: tuple[str, ...] = ()
 
     def rows(self) -> list[dict[str, Any]]:
         return [{"station_m": float(x), "max": float(a), "max_case": ca,
@@ -400,7 +402,8 @@ def envelopes(records: Iterable[dict[str, Any]]) -> dict[str, Envelope]:
         names = [n for n, _, _ in items]
         i_max, i_min = vals.argmax(axis=0), vals.argmin(axis=0)
         env[out_name] = Envelope(out_name, x0, vals.max(axis=0), vals.min(axis=0),
-                                 tuple(names[i] for i in i_max), tuple(names[i] for i in i_min))
+                                 tuple(names[i] for i in i_max), tuple(names[i] for i in i_min),
+                                 tuple(names))
     return env
 
 
@@ -474,10 +477,51 @@ def _ground_wind_case(vehicle: str | None, speed: float = 26.8224, exponent: flo
             "scalars": {"base_resultant_moment_Nm": max(r.resultant for r in rows)}}
 
 
+def _shock_case(vehicle: str | None, peak_g: float = 0.5, duration: float = 0.05,
+                zeta: float = 0.02, n_modes: int = 12) -> dict:
+    """Half-sine lateral ground shock on the launcher: the modal bounds of the moment."""
+    from loads.shock_bounds import base_participation, conservatism, half_sine
+
+    v = _vehicle(vehicle)
+    cfg = v.configuration("launcher", 0.0)
+    modes = cfg.modes(n_modes)
+    gamma = base_participation(cfg.model, modes, (cfg.thrust_station,))
+    rec = half_sine(peak_g, duration)
+    _, b, ex = conservatism(modes, gamma, rec, zeta)  # exact peak includes the ring-down
+    x = cfg.model.stations
+    out = {f"shock_{m}_moment_Nm": {"stations": x.tolist(), "values": _at_bay_stations(
+        modes.element_x, b.moment.method(m), x).tolist()} for m in ("abs", "srss", "cqc")}
+    out["shock_exact_moment_Nm"] = {"stations": x.tolist(), "values": _at_bay_stations(
+        modes.element_x, ex.moment, x).tolist()}
+    return {"stations_outputs": out, "scalars": {}}
+
+
+def _gust_case(vehicle: str | None, time: float = 60.0, velocity: float = 350.0,
+               density: float = 0.44, shape: str = "1-cosine", amplitude: float = 9.0,
+               length: float = 60.0, n_modes: int = 10) -> dict:
+    """Discrete gust through the closed loop in flight: peak total moment (mode
+    acceleration) at the bay stations of the flying stack."""
+    from loads.flight import flight_model
+    from loads.flight_response import gust_response
+    from loads.gust import FlightCondition
+
+    v = _vehicle(vehicle)
+    fm = flight_model(v, FlightCondition(time, velocity, density), n_modes=n_modes)
+    r = gust_response(fm, shape, amplitude, length)
+    x = v.configuration("flight", time).model.stations
+    peak = _at_bay_stations(r.element_x, np.abs(r.moment).max(axis=-1), x)
+    return {"stations_outputs": {"gust_peak_moment_Nm": {"stations": x.tolist(),
+                                                         "values": peak.tolist()}},
+            "scalars": {"peak_alpha_T_deg": float(np.degrees(np.abs(r.alpha_T).max())),
+                        "peak_engine_angle_deg": float(np.degrees(np.abs(r.delta).max()))}}
+
+
 #: Analyses a case can name: ``f(vehicle_file_or_None, **params) -> dict`` with
 #: ``stations_outputs`` ({name: {"stations", "values"}}) and ``scalars``.
 ANALYSES: dict[str, Callable[..., dict]] = {
     "release": _release_case,
     "ground-wind": _ground_wind_case,
+    "shock": _shock_case,
+    "gust": _gust_case,
     "modes": _modes_case,
 }

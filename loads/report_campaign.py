@@ -7,6 +7,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from loads.campaign import (
     CampaignResult,
     Envelope,
@@ -47,12 +49,14 @@ class CampaignRun:
                          f"{status}")
         width = max((len(x["name"]) for x in r.records), default=14)
         for name, e in self.envelopes.items():
-            lines += ["", f"envelope of {name} over {len(r.ok())} successful cases",
+            lines += ["", f"envelope of {name} over the {len(e.cases)} cases that compute it",
                       f"{'x (m)':>7} {'max':>12}  {'governing case':<{width}} {'min':>12}  "
                       "governing case"]
+            tiny = 1e-9 * float(np.abs(e.maximum).max(initial=0.0))  # round-off -> 0
             for row in e.rows():
-                lines.append(f"{row['station_m']:7.2f} {row['max']:12.4g}  "
-                             f"{row['max_case']:<{width}} {row['min']:12.4g}  "
+                hi, lo = (0.0 if abs(v) < tiny else v for v in (row["max"], row["min"]))
+                lines.append(f"{row['station_m']:7.2f} {hi:12.4g}  "
+                             f"{row['max_case']:<{width}} {lo:12.4g}  "
                              f"{row['min_case']}")
         lines += ["", "  files: " + ", ".join(str(f) for f in self.files)]
         return "\n".join(lines)

@@ -200,3 +200,20 @@ def test_cli_campaign_default_file_json(tmp_path, capsys):
     assert base["max_case"] == "r20.0" and base["min_case"] == "r10.0"
     assert base["max"] == pytest.approx(4 * base["min"], rel=1e-9)
     assert (tmp_path / "o" / "envelope_release_peak_moment_Nm.png").stat().st_size > 0
+
+
+def test_shock_and_gust_cases_keep_their_physics(tmp_path):
+    """Through the campaign: the absolute-sum shock bound is never below the exact peak,
+    and the linear flight model's gust moments scale with the gust amplitude."""
+    cases = (make_case("shock", "shock", duration=0.05),
+             make_case("gust 9", "gust", amplitude=9.0, length=60.0),
+             make_case("gust 3", "gust", amplitude=3.0, length=60.0))
+    res = run_campaign(Campaign("phys", cases), tmp_path, progress=False)
+    assert res.failed == ()
+    shock, g9, g3 = (r["result"]["stations_outputs"] for r in res.records)
+    bound = np.array(shock["shock_abs_moment_Nm"]["values"])
+    exact = np.array(shock["shock_exact_moment_Nm"]["values"])
+    assert np.all(bound >= exact * (1 - 1e-9))
+    m9 = np.array(g9["gust_peak_moment_Nm"]["values"])
+    m3 = np.array(g3["gust_peak_moment_Nm"]["values"])
+    np.testing.assert_allclose(m9, 3 * m3, rtol=1e-9, atol=1e-9 * m9.max())
