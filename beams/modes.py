@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -162,14 +161,9 @@ class Modes:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write the mode table (one row per mode) to CSV."""
-        path = Path(path)
-        rows = self.table()
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with path.open("w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
-        return path
+        from fem.export import write_table_csv
+
+        return write_table_csv(path, self.table())
 
     def shapes_to_csv(self, path: str | Path) -> Path:
         """Write deflection and rotation shapes at every node to CSV (one column each)."""

@@ -83,6 +83,7 @@ import numpy as np
 import scipy
 from scipy import signal
 
+from benchmarks.bench_modes import cpu_model, sci
 from fem import CoarseStepWarning, ModalTransient
 
 N_MODES = 100
@@ -320,21 +321,6 @@ def band_masks(ms: ModalSet) -> list[tuple[str, np.ndarray]]:
         if mask.any():
             out.append((label, mask))
     return out
-
-
-def sci(x: float) -> str:
-    return "-" if not np.isfinite(x) else f"{x:.1e}"
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def versions() -> str:

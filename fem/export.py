@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 import meshio
@@ -50,4 +51,18 @@ def write_vtu(
                                                   for k, v in point_data.items()})
     path.parent.mkdir(parents=True, exist_ok=True)
     meshio.write(path, mesh, file_format="vtu")
+    return path
+
+
+def write_table_csv(path: str | Path, rows: list[dict]) -> Path:
+    """Write rows of equal keys (one dict per row, the first row's keys as the header)
+    to a CSV file, creating its folder."""
+    if not rows:
+        raise InputError("rows", rows, "must hold at least one row")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
     return path

@@ -96,7 +96,6 @@ True
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -192,14 +191,9 @@ class ShockSpectrum:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`table` to CSV."""
-        path = Path(path)
-        rows = self.table()
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with path.open("w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
-        return path
+        from fem.export import write_table_csv
+
+        return write_table_csv(path, self.table())
 
     def plot(self, label: str = "") -> Figure:
         """Maximax, primary and residual spectra on log-log axes."""
