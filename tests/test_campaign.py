@@ -217,3 +217,29 @@ def test_shock_and_gust_cases_keep_their_physics(tmp_path):
     m9 = np.array(g9["gust_peak_moment_Nm"]["values"])
     m3 = np.array(g3["gust_peak_moment_Nm"]["values"])
     np.testing.assert_allclose(m9, 3 * m3, rtol=1e-9, atol=1e-9 * m9.max())
+
+
+def test_campaign_declared_in_the_vehicle_file(tmp_path):
+    """A [campaign] table in a vehicle TOML runs on that vehicle: here a copy of the
+    default vehicle with its stage-1 launcher 4 times stiffer in rotation."""
+    from loads.vehicle import default_vehicle_path
+
+    src = default_vehicle_path()
+    (tmp_path / "default_stations.csv").write_bytes(
+        (src.parent / "default_stations.csv").read_bytes())
+    text = src.read_text().replace("rotational = 2.0e9", "rotational = 8.0e9")
+    text += '\n[campaign]\nname = "own vehicle"\n\n[[case]]\nname = "pad modes"\n' \
+            'analysis = "modes"\nconfig = "launcher"\nn = 6\n'
+    vfile = tmp_path / "vehicle.toml"
+    vfile.write_text(text)
+    c = load_campaign(vfile)
+    assert c.cases[0].vehicle == str(vfile)
+    own = run_campaign(c, tmp_path / "s", progress=False).records[0]
+    ref = run_campaign(Campaign("default", (make_case("pad modes", "modes", config="launcher",
+                                                      n=6),)), tmp_path / "d",
+                       progress=False).records[0]
+    # a stiffer support can lower no frequency (Rayleigh); the rocking mode (mode 5,
+    # the first bending mode on the pad) rises measurably
+    f_own, f_ref = (np.array(list(r["result"]["scalars"].values())) for r in (own, ref))
+    assert np.all(f_own >= f_ref * (1 - 1e-12))
+    assert f_own[4] > f_ref[4] * 1.01
