@@ -80,6 +80,8 @@ def run_campaign_command(file: Path | None, out: Path, store: Path | None, worke
                           scheduler, progress, retry_failed)
     env = envelopes(result.records)
     files = [_cases_csv(result, out / "campaign_cases.csv")]
+    if env:
+        files.append(envelopes_to_vtu(env, out / "campaign_envelopes.vtu"))
     for name, e in env.items():
         path = out / f"envelope_{name}.csv"
         with path.open("w", newline="") as fh:
@@ -105,6 +107,26 @@ def run_campaign_command(file: Path | None, out: Path, store: Path | None, worke
         fig.savefig(files[-1], dpi=110)
         plt.close(fig)
     return CampaignRun(result, env, tuple(files))
+
+
+def envelopes_to_vtu(env: dict[str, Envelope], path: Path) -> Path:
+    """The envelopes as point data on a line along the vehicle axis (x = station), one
+    ``<output>_max`` / ``<output>_min`` pair per output, for ParaView. Outputs on other
+    stations than the first output's are left out (a campaign of one vehicle has one
+    station set; its CSV files carry every output regardless)."""
+    from fem.export import write_vtu
+
+    first = next(iter(env.values()))
+    x = first.stations
+    data = {}
+    for name, e in env.items():
+        if e.stations.shape != x.shape or not np.allclose(e.stations, x):
+            continue  # envelopes() already refuses mixed stations within one output
+        data[f"{name}_max"], data[f"{name}_min"] = e.maximum, e.minimum
+    points = np.zeros((x.size, 3))
+    points[:, 0] = x
+    lines = np.column_stack([np.arange(x.size - 1), np.arange(1, x.size)])
+    return write_vtu(path, points, lines, data)
 
 
 def _cases_csv(result: CampaignResult, path: Path) -> Path:

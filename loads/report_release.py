@@ -114,7 +114,8 @@ def run_release(vehicle_file: Path | None, out: Path, speed: float, exponent: fl
                            constrained_modes, duration)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    files = [write_envelope_csv(study, out / "release_envelope.csv")]
+    files = [write_envelope_csv(study, out / "release_envelope.csv"),
+             envelope_to_vtu(study, out / "release_envelope.vtu")]
     fig = plot_release(study)
     wind = study.wind.describe() if study.wind is not None else "given loads"
     fig.suptitle(f"{vehicle.name}: launch in a wind ({wind})", fontsize=10)
@@ -123,6 +124,28 @@ def run_release(vehicle_file: Path | None, out: Path, speed: float, exponent: fl
     fig.savefig(files[-1], dpi=120)
     plt.close(fig)
     return ReleaseRun(vehicle.name, study, tuple(files))
+
+
+def envelope_to_vtu(study: LaunchStudy, path: Path) -> Path:
+    """Pre-release moment and the all-mode peak moment of every start and damping as
+    point data on the mesh nodes along x (the section just aft of each node), for
+    ParaView."""
+    from fem.export import write_vtu
+
+    ex = study.element_x
+    x = np.append(ex[:, 0], ex[-1, 1])
+
+    def at_nodes(v: np.ndarray) -> np.ndarray:
+        return np.append(v[:, 0], v[-1, 1])
+
+    data = {"pre_release_moment_Nm": at_nodes(study.starts[0].moment)}
+    for (name, z), r in study.responses.items():
+        key = name.split(", ")[0].replace(" ", "_").replace("(", "").replace(")", "")
+        data[f"peak_moment_Nm_{key}_zeta{z:g}"] = at_nodes(r.peak_moment[-1])
+    points = np.zeros((x.size, 3))
+    points[:, 0] = x
+    lines = np.column_stack([np.arange(x.size - 1), np.arange(1, x.size)])
+    return write_vtu(path, points, lines, data)
 
 
 def _mode_counts(kinds) -> list[int]:

@@ -200,6 +200,13 @@ def test_cli_campaign_default_file_json(tmp_path, capsys):
     assert base["max_case"] == "r20.0" and base["min_case"] == "r10.0"
     assert base["max"] == pytest.approx(4 * base["min"], rel=1e-9)
     assert (tmp_path / "o" / "envelope_release_peak_moment_Nm.png").stat().st_size > 0
+    import meshio
+
+    mesh = meshio.read(tmp_path / "o" / "campaign_envelopes.vtu")
+    np.testing.assert_allclose(mesh.points[:, 0], [r["station_m"] for r in
+                                                   data["envelopes"]["pre_release_moment_Nm"]])
+    np.testing.assert_allclose(mesh.point_data["pre_release_moment_Nm_max"],
+                               [r["max"] for r in data["envelopes"]["pre_release_moment_Nm"]])
 
 
 def test_shock_and_gust_cases_keep_their_physics(tmp_path):

@@ -182,7 +182,7 @@ def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
     assert main(args) == 0
     text = capsys.readouterr().out
     assert "launch in a wind" in text and "constrained-mode swing" in text
-    for name in ("release_envelope.csv", "release.png"):
+    for name in ("release_envelope.csv", "release.png", "release_envelope.vtu"):
         assert (tmp_path / name).stat().st_size > 0
     assert main(args + ["--json"]) == 0
     data = json.loads(capsys.readouterr().out)
@@ -193,6 +193,14 @@ def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
     assert [r["station_m"] for r in data["envelope"]] == [r["station_m"] for r in rows]
     np.testing.assert_allclose([r[key][-1] for r in data["envelope"]],
                                [r[key][-1] for r in rows], rtol=1e-12)
+    import meshio
+
+    vtu = meshio.read(tmp_path / "release_envelope.vtu")
+    nodes = vtu.points[:, 0]
+    for r in data["envelope"]:
+        i = int(np.argmin(np.abs(nodes - r["station_m"])))
+        assert vtu.point_data["pre_release_moment_Nm"][i] == pytest.approx(
+            r["pre_release_moment_Nm"], rel=1e-12, abs=1e-9)
     # the drag moment at the base scales with the speed squared (20 vs 26.8 m/s)
     base = data["envelope"][-1]["pre_release_moment_Nm"]
     ref = launch_in_wind(default_vehicle(), n_modes=6, constrained_modes=0, duration=0.05)
