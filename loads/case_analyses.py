@@ -30,7 +30,7 @@ def _at_bay_stations(element_x: np.ndarray, values: np.ndarray, stations: np.nda
     return np.array(out)
 
 
-def _release_case(vehicle: str | None, speed: float = 26.8224, exponent: float = 1 / 7,
+def _release_case(vehicle: str | None, speed: float = 26.8224, exponent: float = 0.0,
                   cd: float = 0.55, zeta: float = 0.02, n_modes: int = 10,
                   constrained_modes: int = 0, duration: float | None = None) -> dict:
     from loads.release import launch_in_wind

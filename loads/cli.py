@@ -59,7 +59,8 @@ def _parser() -> argparse.ArgumentParser:
                        "wind (and from its constrained modes): free-free transient with the "
                        "drag still acting, peak moments by mode acceleration vs mode count.")
     _common(r)
-    _wind(r, 1 / 7, "power-law profile exponent (default 1/7; 0 = uniform)")
+    _wind(r, 0.0, "power-law profile exponent (default 0: uniform, as seed Fig. 17 and "
+                  "ground-wind; 1/7 for open terrain)")
     r.add_argument("--cd", type=float, default=0.55, help="steady drag coefficient (0.55)")
     r.add_argument("--zeta", type=float, default=0.02,
                    help="post-release modal damping run beside the undamped case (0.02)")

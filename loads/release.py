@@ -158,7 +158,8 @@ def launch_in_wind(vehicle: Vehicle, profile: WindProfile | None = None,
     Parameters
     ----------
     vehicle : a vehicle with a ``[launcher]``
-    profile : wind profile (default: 60 mph at 10 m, 1/7 power law)
+    profile : wind profile (default: the seed's uniform 60 mph, Fig. 17, as the
+        ground-wind analysis, so that both start from the same steady-drag state)
     drag_coefficient : steady C_D (default the seed's 0.55)
     n_modes, dampings, constrained_modes, duration, dt : as in :func:`launch_release`
     swing : amplitude of the constrained-mode starts: ``"ground-wind"`` (default) bends

@@ -53,7 +53,7 @@ def _ground_wind(vehicle_file, out):
 def _release(vehicle_file, out):
     from loads.report_release import run_release
 
-    return run_release(vehicle_file, out, 26.8224, 1 / 7, 0.55, 0.02, 10, 3, None)
+    return run_release(vehicle_file, out, 26.8224, 0.0, 0.55, 0.02, 10, 3, None)
 
 
 def _thrust(vehicle_file, out):

@@ -175,10 +175,11 @@ def launcher_wind(vehicle, profile: WindProfile | None = None,
                   air_density: float = SEA_LEVEL_DENSITY) -> WindLoading:
     """Steady wind along ``vehicle`` (a ``loads.vehicle.Vehicle``) standing on its launcher,
     with the launcher's station and height above the ground; default profile: the
-    seed's 60 mph at 10 m with the 1/7 power law."""
+    seed's uniform 60 mph (Fig. 17), as :func:`loads.ground_wind.ground_wind_loads`."""
     if vehicle.launcher is None:
         raise InputError("launcher", None, "the vehicle file has no [launcher] table")
     model = vehicle.configuration("launcher").model
-    return wind_loading(model, WindProfile() if profile is None else profile,
+    profile = WindProfile.uniform(SEED_WIND_SPEED) if profile is None else profile
+    return wind_loading(model, profile,
                         vehicle.launcher.x, vehicle.launcher.height, drag_coefficient,
                         air_density)

@@ -114,15 +114,22 @@ def test_mass_properties_equal_direct_sums(m):
 @given(stick_models(support="clamp", slosh=False), st.floats(0.05, 0.5))
 def test_axial_compression_lowers_every_frequency(m, fraction):
     """-int P u'^2 is negative semi-definite for P >= 0, so (Courant-Fischer) no
-    eigenvalue can rise under gravity-like compression; 1e-10 allows for round-off."""
-    base, _ = all_modes(m)
+    eigenvalue can rise under gravity-like compression. Round-off: 1e-10, plus the
+    forward error of a symmetric-definite generalized eigenvalue, ~eps cond(M) relative
+    (Golub & Van Loan sec. 8.7), which dominates when hypothesis puts a point mass next
+    to a node (an element of 1/64 of a bay: cond(M) ~ 1e11, top eigenvalue good to ~1e-9
+    while compression lowers it by only ~1e-9)."""
+    base, asm = all_modes(m)
+    free = asm.supports.free_dofs(asm.n_dof)
+    cond_m = np.linalg.cond(asm.mass.toarray()[np.ix_(free, free)])
+    tol = 1e-10 + 64 * np.finfo(float).eps * cond_m
     # A load well below buckling: scale from the first mode's Rayleigh bound.
     g = fraction * 9.81 * _buckling_scale(m)
     try:
         loaded, _ = all_modes(m, axial_acceleration=g)
     except ValueError:
         return  # past buckling for this random model: reported, not a failure
-    assert np.all(loaded.eigenvalue <= base.eigenvalue * (1 + 1e-10))
+    assert np.all(loaded.eigenvalue <= base.eigenvalue * (1 + tol))
 
 
 def _buckling_scale(m):

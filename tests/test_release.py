@@ -186,7 +186,7 @@ def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
         assert (tmp_path / name).stat().st_size > 0
     assert main(args + ["--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    api = launch_in_wind(default_vehicle(), WindProfile(speed=20.0), n_modes=6,
+    api = launch_in_wind(default_vehicle(), WindProfile.uniform(20.0), n_modes=6,
                          constrained_modes=1, duration=0.3)
     rows = api.envelope_table()
     key = "steady wind, zeta=0.02"
@@ -235,3 +235,19 @@ def test_ground_wind_swing_amplitude_is_three_sigma_of_the_lift_response():
                                            st.system.patterns[0].stations()).mass
                             @ start.displacement)
     assert abs(q) == pytest.approx(3 * rms, rel=1e-10)
+
+
+def test_pre_release_state_is_the_ground_wind_steady_state():
+    """Launch in a wind starts from the steady-drag state the ground-wind analysis
+    reports for the same wind: the same static solution, to round-off."""
+    from loads.ground_wind import ground_wind_loads
+    from loads.release import launch_in_wind
+    from loads.vehicle import default_vehicle
+
+    v = default_vehicle()
+    st = launch_in_wind(v, n_modes=4, constrained_modes=0, duration=0.05)
+    gw = ground_wind_loads(v, st.wind.profile)
+    assert st.wind.describe() == gw.wind.describe() == "uniform 26.8224 m/s"
+    pre = st.starts[0].moment
+    assert pre.shape == gw.steady.moment.shape
+    np.testing.assert_allclose(pre, gw.steady.moment, rtol=0, atol=1e-10 * np.abs(pre).max())

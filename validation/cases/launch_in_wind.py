@@ -82,8 +82,8 @@ def run(fast: bool = False) -> Section:
     )
     table = _table(study, peak_exact_ends)
     fig = plot_release(study)
-    fig.suptitle(f"{vehicle.name}: launch in a 60 mph wind (1/7 power law at 10 m)",
-                 fontsize=10)
+    wind_text = study.wind.describe() if study.wind is not None else "given loads"
+    fig.suptitle(f"{vehicle.name}: launch in a wind ({wind_text})", fontsize=10)
     fig.tight_layout()
     path = FIGURES / "launch_in_wind.png"
     fig.savefig(path, dpi=120)
@@ -120,8 +120,9 @@ after release, when the modes come into phase.
 launcher bending mode at 3 times its rms modal coordinate under the vortex-shedding lift
 of the same wind (loads.ground_wind, fully correlated), released at rest in the lift
 plane, where no steady load acts. For this vehicle they are small beside the drag start
-(last columns): the shedding frequency at 27 m/s on the 3 m body, about 1.8 Hz, lies
-between the rocking mode on the launcher (0.99 Hz) and the first bending mode (3.8 Hz).
+(last columns): the lift shedding frequency at 27 m/s on the 3 m body, about 2.4 Hz
+(S = 0.27 at Re = 5.5e6), lies between the rocking mode on the launcher (0.99 Hz) and the
+first bending mode (3.8 Hz), so neither is driven at resonance.
 """
     return Section("Launch in a wind (seed sec. 5.2, Figs. 19-20)", text, checks,
                    (table[0],), (path,))
