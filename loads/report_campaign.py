@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from fem.export import write_table_csv
 from loads.campaign import (
     CampaignResult,
     Envelope,
@@ -83,13 +84,7 @@ def run_campaign_command(file: Path | None, out: Path, store: Path | None, worke
     if env:
         files.append(envelopes_to_vtu(env, out / "campaign_envelopes.vtu"))
     for name, e in env.items():
-        path = out / f"envelope_{name}.csv"
-        with path.open("w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=["station_m", "max", "max_case", "min",
-                                               "min_case"])
-            w.writeheader()
-            w.writerows(e.rows())
-        files.append(path)
+        files.append(write_table_csv(out / f"envelope_{name}.csv", e.rows()))
         fig, ax = plt.subplots(figsize=(7, 4))
         for x in result.ok():
             o = x["result"].get("stations_outputs", {}).get(name)

@@ -3,7 +3,6 @@ back with pyNastran, its mass properties and section rigidities compared with ou
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -12,6 +11,7 @@ import numpy as np
 
 from beams.nastran import DeckReadBack, read_back, write_bdf
 from beams.properties import MassProperties
+from fem.export import write_table_csv
 from loads.vehicle import Configuration, default_vehicle, load_vehicle
 
 
@@ -107,11 +107,7 @@ def run_nastran(vehicle_file: Path | None, config: str, time: float, out: Path,
                      n_modes=n_modes, axial=axial, source=str(vehicle.source))
     run = NastranRun(vehicle=vehicle.name, configuration=cfg, deck=deck,
                      ours=cfg.model.mass_properties(), read=read_back(deck), files=(deck,))
-    table = out / f"{stem}_mass_properties.csv"
-    with table.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(run.rows()[0]))
-        w.writeheader()
-        w.writerows(run.rows())
+    table = write_table_csv(out / f"{stem}_mass_properties.csv", run.rows())
     return NastranRun(vehicle=run.vehicle, configuration=cfg, deck=deck, ours=run.ours,
                       read=run.read, files=(deck, table))
 

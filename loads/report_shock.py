@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from fem.export import write_table_csv
 from loads import shock
 from loads.shock_bounds import (
     DEFAULT_ZETA,
@@ -179,12 +180,7 @@ def _spectrum_png(path: Path, spec, rec: GroundRecord, bounds: ShockBounds) -> P
 
 
 def _bounds_csv(path: Path, run: ShockRun) -> Path:
-    rows = run.station_rows()
-    with path.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    return path
+    return write_table_csv(path, run.station_rows())
 
 
 def _bounds_png(path: Path, run: ShockRun) -> Path:

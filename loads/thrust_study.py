@@ -16,12 +16,12 @@ release (post-launch), including the static weight preload and the dashpot force
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from fem.export import write_table_csv
 from loads.longitudinal import LongitudinalModel, longitudinal_model
 from loads.vehicle import Vehicle
 from spring_mass.chain import Chain
@@ -77,14 +77,7 @@ class ReleaseStudy:
         return rows
 
     def to_csv(self, path: str | Path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        rows = self.table()
-        with path.open("w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
-        return path
+        return write_table_csv(path, self.table())
 
     def plot(self):
         """Left: max post-release compression along the vehicle (structure springs as
