@@ -57,3 +57,26 @@ def section_loads(end_forces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     moment = np.stack([-f[:, 1], f[:, 3]], axis=1)
     shear = np.stack([-f[:, 0], f[:, 2]], axis=1)
     return moment, shear
+
+
+def node_section(element_x: np.ndarray, station: float, side: str = "aft",
+                 hint: str = "") -> tuple[int, int]:
+    """``(element, end)`` indices, into element-end arrays such as ``moment`` (n_el, 2,
+    ...), of the section just ``"aft"`` or just ``"fwd"`` of the node at ``station``.
+
+    At the nose there is no forward section and at the aft end no aft one: both sides
+    then give the one section there is. ``hint`` is appended to the error raised when
+    ``station`` is not a node (within 1e-9 of the length, the mesh's merge tolerance).
+    """
+    from fem.errors import InputError
+
+    if side not in ("aft", "fwd"):
+        raise InputError("side", side, "must be 'aft' or 'fwd'")
+    nodes = np.append(element_x[:, 0], element_x[-1, 1])
+    i = int(np.argmin(np.abs(nodes - station)))
+    if abs(nodes[i] - station) > 1e-9 * (nodes[-1] - nodes[0]):
+        raise InputError("station", station, "is not a node of the mesh" + hint)
+    n_el = len(element_x)
+    if (side == "aft" and i < n_el) or i == 0:
+        return i, 0
+    return i - 1, 1

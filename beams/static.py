@@ -9,10 +9,9 @@ import numpy as np
 
 from beams.assembly import assemble_model
 from beams.attachments import finite
-from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
+from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
 from beams.loading import checked, load_vectors
 from fem import static_solve, surviving_rigid_modes
-from fem.errors import InputError
 
 if TYPE_CHECKING:
     from beams.model import StickModel
@@ -60,18 +59,10 @@ class StaticResponse:
 
 
 def _at(res: StaticResponse, values: np.ndarray, station: float, side: str) -> float:
-    if side not in ("aft", "fwd"):
-        raise InputError("side", side, "must be 'aft' or 'fwd'")
-    i = int(np.argmin(np.abs(res.x - station)))
-    if abs(res.x[i] - station) > 1e-9 * (res.x[-1] - res.x[0]):
-        raise InputError("station", station,
-                         "is not a node of the solved mesh: pass it with the loads, or use "
-                         "the element-end arrays moment / shear")
-    if side == "aft" and i < len(res.x) - 1:
-        return float(values[i, 0])
-    if i == 0:
-        return float(values[0, 0])
-    return float(values[i - 1, 1])
+    e, end = node_section(res.element_x, station, side,
+                          hint=" solved: pass it with the loads, or use the element-end "
+                               "arrays moment / shear")
+    return float(values[e, end])
 
 
 def solve_static(

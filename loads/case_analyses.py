@@ -21,13 +21,10 @@ def _vehicle(vehicle: str | None):
 
 
 def _at_bay_stations(element_x: np.ndarray, values: np.ndarray, stations: np.ndarray):
-    """Node values (the section aft of each node; the aft end at the last) at stations."""
-    nodes = np.append(element_x[:, 0], element_x[-1, 1])
-    out = []
-    for s in stations:
-        i = int(np.argmin(np.abs(nodes - s)))
-        out.append(values[i, 0] if i < len(values) else values[-1, 1])
-    return np.array(out)
+    """Values on the section just aft of each station's node (the aft end at the last)."""
+    from beams.conventions import node_section
+
+    return np.array([values[node_section(element_x, s)] for s in stations])
 
 
 def _release_case(vehicle: str | None, speed: float = 26.8224, exponent: float = 0.0,

@@ -104,11 +104,11 @@ class GustTimeResponse:
     def at(self, station: float, what: str = "moment") -> np.ndarray:
         """History at the section just aft of node ``station`` of ``moment``,
         ``moment_static``, ``moment_dynamic`` or ``moment_displacement``."""
-        from loads.recovery import _element_end
+        from beams.conventions import node_section
 
         if what not in ("moment", "moment_static", "moment_dynamic", "moment_displacement"):
             raise InputError("what", what, "must name a moment field")
-        e, end = _element_end(self.element_x, station)
+        e, end = node_section(self.element_x, station)
         return getattr(self, what)[e, end]
 
     def peak_moment(self) -> np.ndarray:

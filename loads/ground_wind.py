@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from beams.conventions import node_section
 from fem.errors import InputError
 from loads.random_response import (
     ModalLoad,
@@ -143,15 +144,11 @@ class GroundWindLoads:
     def table(self, stations: np.ndarray | None = None) -> list[StationMoments]:
         """Rows at node ``stations`` (default: the bay stations, base first); the value is
         the section just forward of the node (the aft end of the element ending there)."""
-        x_nodes = self.modes.x
         if stations is None:
             stations = self.bay_stations[::-1]
         rows = []
         for s in np.asarray(stations, float):
-            i = int(np.argmin(np.abs(x_nodes - s)))
-            if abs(x_nodes[i] - s) > 1e-9 * np.ptp(x_nodes):
-                raise InputError("station", float(s), "is not a node of the modes' mesh")
-            e, end = (0, 0) if i == 0 else (i - 1, 1)
+            e, end = node_section(self.element_x, float(s), "fwd", hint=" of the modes")
             rows.append(StationMoments(
                 float(s), float(self.base_station - s), float(self.steady_moment[e, end]),
                 float(self.drag_peak[e, end]), float(self.lift_peak[e, end]),

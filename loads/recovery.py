@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from beams.assembly import assemble_model
+from beams.conventions import node_section
 from beams.loading import LateralLoads, checked, load_vectors
 from beams.model import StickModel
 from beams.modes import Modes
@@ -204,12 +205,8 @@ class TransientLoads:
 
 
 def _element_end(element_x: np.ndarray, station: float) -> tuple[int, int]:
-    nodes = np.append(element_x[:, 0], element_x[-1, 1])
-    i = int(np.argmin(np.abs(nodes - station)))
-    if abs(nodes[i] - station) > 1e-9 * (nodes[-1] - nodes[0]):
-        raise InputError("station", station, "is not a node of the mesh (add it with "
-                         "stations=... when building the modal system)")
-    return (i, 0) if i < len(element_x) else (i - 1, 1)
+    return node_section(element_x, station,
+                        hint=" (add it with stations=... when building the modal system)")
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from beams.assembly import assemble_model
+from beams.conventions import node_section
 from beams.loading import LateralLoads, checked
 from beams.model import StickModel
 from beams.modes import Modes
@@ -130,19 +131,17 @@ class LaunchStudy:
         """One row per station (default: the bay boundaries): pre-release moment, its
         expansion in all kept modes, and the peak post-release moment of every start
         and damping with 1..n modes (N m, magnitudes; seed Figs. 19-20)."""
-        x_nodes = np.append(self.element_x[:, 0], self.element_x[-1, 1])
         xs = self.system.model.stations if stations is None else np.asarray(stations, float)
-        idx = [_node_index(x_nodes, x) for x in xs]
+        ends = [node_section(self.element_x, x, hint=" of the release model") for x in xs]
         drag = self.starts[0]
+        first = self.response(drag.name, self.dampings[0])
         rows = []
-        for x, i in zip(xs, idx):
+        for x, at in zip(xs, ends):
             row: dict = {"station_m": float(x),
-                         "pre_release_moment_Nm": float(_at_node(drag.moment, i))}
-            first = self.response(drag.name, self.dampings[0])
-            row["expansion_moment_Nm"] = float(_at_node(first.expansion_moment[-1], i))
+                         "pre_release_moment_Nm": float(drag.moment[at]),
+                         "expansion_moment_Nm": float(first.expansion_moment[-1][at])}
             for (name, z), r in self.responses.items():
-                key = f"{name}, zeta={z:g}"
-                row[key] = [float(_at_node(p, i)) for p in r.peak_moment]
+                row[f"{name}, zeta={z:g}"] = [float(p[at]) for p in r.peak_moment]
             rows.append(row)
         return rows
 
@@ -260,18 +259,6 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
     return LaunchStudy(wind=wind, launcher_modes=launcher_modes, free_modes=md,
                         system=system, starts=starts, responses=responses,
                         duration=float(duration), dt=float(dt))
-
-
-def _node_index(x_nodes: np.ndarray, x: float) -> int:
-    i = int(np.argmin(np.abs(x_nodes - x)))
-    if abs(x_nodes[i] - x) > 1e-9 * (x_nodes[-1] - x_nodes[0]):
-        raise InputError("stations", x, "is not a node of the release model's mesh")
-    return i
-
-
-def _at_node(values: np.ndarray, i: int) -> float:
-    """Section just aft of node ``i`` (the aft end of the last element at the base)."""
-    return float(values[i, 0]) if i < len(values) else float(values[-1, 1])
 
 
 def _mode_starts(modes: Modes, count: int, drag: ReleaseStart,

@@ -84,9 +84,9 @@ class FlightRun:
         return "\n".join(lines)
 
     def _rms_at(self, station: float) -> float:
-        from loads.recovery import _element_end
+        from beams.conventions import node_section
 
-        e, end = _element_end(self.random.element_x, station)
+        e, end = node_section(self.random.element_x, station)
         return float(self.random.rms_moment[e, end])
 
 
