@@ -41,6 +41,7 @@ from fem.errors import InputError, ModelError
 from loads.actuator import RateDamping
 from loads.flight import FlightModel, python_control
 from loads.random_response import frequency_grid
+from loads.recovery import ModalHistory, acceleration_terms
 from loads.spectra import GustSpectrum
 
 GUST_SHAPES = ("1-cosine", "triangular")
@@ -171,9 +172,9 @@ def _assemble(model: FlightModel, t, alpha_g, Y, labels) -> GustTimeResponse:
     md = model.system.modes
     el = model.system.elastic
     m_n = md.moment[:, :, el]
-    w = model.omega[:, None]
     M_R = model.system.static_moment @ g
-    M_F = -(m_n @ ((qdd + 2 * model.zeta[:, None] * w * qd) / w**2))
+    hist = ModalHistory(t=t, q=q, qd=qd, qdd=qdd, zeta=model.zeta)
+    M_F = -(m_n @ acceleration_terms(model.system, hist))
     return GustTimeResponse(
         t=t, alpha_g=np.asarray(alpha_g, float), alpha_T=alpha_T, theta=X[idx["theta"]],
         delta=delta, delta_rate=ddelta, delta_acc=dddelta,

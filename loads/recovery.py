@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from beams.assembly import assemble_model
+from beams.assembly import Assembled, assemble_model
 from beams.conventions import node_section
 from beams.loading import LateralLoads, checked, load_vectors
 from beams.model import StickModel
@@ -111,6 +111,8 @@ class ModalSystem:
     static_moment, static_shear : (n_elements, 2, n_patterns) pseudostatic section loads
         of each pattern (inertia relief if the model is free)
     axial_acceleration, thrust_station : the axial condition of modes and statics
+    assembled : the model assembled on the modes' mesh (no axial load), for projections
+        and the direct check
     """
 
     modes: Modes
@@ -119,6 +121,7 @@ class ModalSystem:
     modal_force: np.ndarray
     static_moment: np.ndarray
     static_shear: np.ndarray
+    assembled: Assembled
     axial_acceleration: float = 0.0
     thrust_station: float | None = None
 
@@ -155,7 +158,7 @@ def modal_system(model: StickModel, n_modes: int, patterns, axial_acceleration: 
     return ModalSystem(
         modes=modes, model=model, patterns=pats, modal_force=p,
         static_moment=np.stack(sm, axis=-1) if sm else np.zeros(shape),
-        static_shear=np.stack(ss, axis=-1) if ss else np.zeros(shape),
+        static_shear=np.stack(ss, axis=-1) if ss else np.zeros(shape), assembled=asm,
         axial_acceleration=float(axial_acceleration), thrust_station=thrust_station,
     )
 
@@ -223,13 +226,17 @@ class ModalHistory:
     zeta: np.ndarray
 
 
+def _check_case(system: ModalSystem, case: LoadCase) -> None:
+    if len(case.patterns) != len(system.patterns):
+        raise InputError("case", len(case.patterns),
+                         f"must have the system's {len(system.patterns)} patterns")
+
+
 def integrate(system: ModalSystem, case: LoadCase, zeta, q0=None, v0=None) -> ModalHistory:
     """Exact modal transient of the elastic modes (first-order hold on the load
     histories, :func:`fem.solve_modal`). ``zeta``: a ratio or one per elastic mode;
     ``q0``, ``v0``: initial elastic modal coordinates (default rest)."""
-    if len(case.patterns) != len(system.patterns):
-        raise InputError("case", len(case.patterns),
-                         f"must have the system's {len(system.patterns)} patterns")
+    _check_case(system, case)
     el = system.elastic
     n_el = el.stop - el.start
     z = np.broadcast_to(np.asarray(zeta, float), (n_el,)).copy()
@@ -255,13 +262,28 @@ def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
         c = history.q[:n]
         moment, shear = m_n @ c, v_n @ c
     else:
-        w = md.omega[keep][:, None]
-        c = (history.qdd[:n] + 2 * history.zeta[:n, None] * w * history.qd[:n]) / w**2
-        moment = system.static_moment @ case.histories - m_n @ c
-        shear = system.static_shear @ case.histories - v_n @ c
+        c = acceleration_terms(system, history, n)
+        m_s, v_s = pseudostatic(system, case)
+        moment, shear = m_s - m_n @ c, v_s - v_n @ c
     return TransientLoads(t=history.t, element_x=md.element_x, moment=moment, shear=shear,
                           method=method, n_modes=n)
 
+
+
+def acceleration_terms(system: ModalSystem, history: ModalHistory,
+                       n: int | None = None) -> np.ndarray:
+    """``(q'' + 2 zeta w q') / w^2`` of the first ``n`` elastic modes (all by default),
+    (n, n_steps): what mode acceleration subtracts, weighted by the modal loads, from the
+    pseudostatic loads (seed eq 24)."""
+    el = system.elastic
+    n = el.stop - el.start if n is None else n
+    w = system.modes.omega[el][:n, None]
+    return (history.qdd[:n] + 2 * history.zeta[:n, None] * w * history.qd[:n]) / w**2
+
+
+def pseudostatic(system: ModalSystem, case: LoadCase) -> tuple[np.ndarray, np.ndarray]:
+    """Pseudostatic moment and shear histories, (n_elements, 2, n_steps) each."""
+    return system.static_moment @ case.histories, system.static_shear @ case.histories
 
 
 def direct(system: ModalSystem, case: LoadCase, zeta, x0=None, v0=None) -> TransientLoads:
@@ -278,11 +300,8 @@ def direct(system: ModalSystem, case: LoadCase, zeta, x0=None, v0=None) -> Trans
     from beams.modes import _axial
     from fem import newmark, surviving_rigid_modes
 
-    md, model = system.modes, system.model
-    extra = case.stations() + ((system.thrust_station,) if system.thrust_station is not None
-                               else ())
-    asm = assemble_model(model, extra)
-    _same_mesh(md.x, asm.mesh.x, "assembled model")
+    _check_case(system, case)
+    md, model, asm = system.modes, system.model, system.assembled
     K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
     k_el = asm.k_element
     if system.axial_acceleration != 0.0:

@@ -30,13 +30,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from beams.assembly import assemble_model
 from beams.conventions import node_section
 from beams.loading import LateralLoads, checked
 from beams.model import StickModel
 from beams.modes import Modes
 from fem.errors import InputError
-from loads.recovery import LoadCase, ModalSystem, TransientLoads, integrate, modal_system
+from loads.recovery import (
+    LoadCase,
+    ModalSystem,
+    TransientLoads,
+    acceleration_terms,
+    integrate,
+    modal_system,
+    pseudostatic,
+)
 from loads.vehicle import Vehicle
 from loads.wind import SEED_DRAG_COEFFICIENT, WindLoading, WindProfile, launcher_wind
 
@@ -249,7 +256,7 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
     if dt is None:
         dt = 2 * np.pi / omega[-1] / 20
     n_steps = int(np.ceil(duration / dt)) + 1
-    M = assemble_model(free, stations).mass
+    M = system.assembled.mass
     responses = {}
     for s in starts:
         g = np.full((1, n_steps), 1.0 if s.wind_after_release else 0.0)
@@ -297,10 +304,8 @@ def release_response(system: ModalSystem, mass, case: LoadCase, start: ReleaseSt
     # the solver's CoarseStepWarning.
     hist = integrate(system, case, zeta, q0=a)
     m_n, v_n = md.moment[:, :, el], md.shear[:, :, el]
-    w = md.omega[el][:, None]
-    c = (hist.qdd + 2 * zeta * w * hist.qd) / w**2           # (n, T)
-    m_s = system.static_moment @ case.histories            # (n_el, 2, T)
-    v_s = system.static_shear @ case.histories
+    c = acceleration_terms(system, hist)                    # (n, T)
+    m_s, v_s = pseudostatic(system, case)                   # (n_el, 2, T) each
     # Running sums over modes: the loads with the first N modes, N = 1..n (one
     # (n_elements, 2, T) array at a time instead of all N at once).
     mom, she = m_s.copy(), v_s.copy()
