@@ -34,7 +34,7 @@ Units: SI. Moments follow ``beams.conventions``; the table reports magnitudes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -60,7 +60,6 @@ from loads.wind import (
 )
 
 if TYPE_CHECKING:
-    from beams.model import StickModel
     from beams.modes import Modes
     from beams.static import StaticResponse
     from loads.vehicle import Configuration, Vehicle
@@ -225,8 +224,10 @@ def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: 
         raise InputError("modes", modes.n_rigid, "need launcher (supported) modes")
     z = np.broadcast_to(np.asarray(zeta, float), (modes.n,)).copy() if np.ndim(zeta) == 0 \
         else np.asarray(zeta, float)
-    wind = wind_on_nodes(cfg.model, modes.x, profile, base_station, base_height,
-                         drag_coefficient, air_density)
+    # sampled at the modes' nodes (the modes' mesh may carry the thrust station, a node
+    # the model's own mesh lacks): static solve and modal projection see one load
+    wind = wind_loading(cfg.model, profile, base_station, base_height, drag_coefficient,
+                        air_density, stations=modes.x)
     d_ref = float(np.max(np.asarray(cfg.model.diameter, float)))
     u_ref = float(wind.speed[0])  # at the nose height
     if not u_ref > 0:
@@ -258,32 +259,6 @@ def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: 
         lift=r_lift, drag_factor=k_d, lift_factor=k_l, element_x=modes.element_x,
         resultant=res, base_station=float(base_station),
         bay_stations=np.asarray(cfg.model.stations, float))
-
-
-def wind_on_nodes(model: StickModel, x: np.ndarray, profile: WindProfile,
-                  base_station: float, base_height: float,
-                  drag_coefficient: float = SEED_DRAG_COEFFICIENT,
-                  air_density: float = SEA_LEVEL_DENSITY) -> WindLoading:
-    """``loads.wind.wind_loading`` sampled at the nodes ``x`` of the modes' mesh.
-
-    The modes' mesh may carry a node the model's own mesh lacks (the thrust station), so
-    sampling ``q d`` at the modes' nodes (same diameter rule: the mean of the two bays at
-    a bay boundary) makes the static solve and the modal projection see one and the
-    same piecewise-linear load, whatever the wind module samples.
-    """
-    ref = wind_loading(model, profile, base_station, base_height, drag_coefficient,
-                       air_density)  # validates every input
-    x = np.asarray(x, float)
-    z = base_height + (base_station - x)
-    speed = profile.at(z)
-    d_bay = np.asarray(model.diameter, float)
-    st = np.asarray(model.stations, float)
-    aft_bay = np.clip(np.searchsorted(st, x, side="right") - 1, 0, len(d_bay) - 1)
-    fwd_bay = np.clip(np.searchsorted(st, x, side="left") - 1, 0, len(d_bay) - 1)
-    d = 0.5 * (d_bay[aft_bay] + d_bay[fwd_bay])
-    qd = 0.5 * air_density * speed**2 * d
-    return replace(ref, x=x, height=z, speed=speed, diameter=d, pressure_width=qd,
-                   drag=drag_coefficient * qd)
 
 
 def _peak(r: RandomResponse, exposure_time: float) -> np.ndarray:

@@ -133,14 +133,16 @@ class WindLoading:
 
 def wind_loading(model, profile: WindProfile, base_station: float, base_height: float,
                  drag_coefficient: float = SEED_DRAG_COEFFICIENT,
-                 air_density: float = SEA_LEVEL_DENSITY) -> WindLoading:
+                 air_density: float = SEA_LEVEL_DENSITY,
+                 stations: np.ndarray | None = None) -> WindLoading:
     """Steady wind load along ``model`` (a ``StickModel`` with bay diameters).
 
-    The load is sampled at the nodes of the model's own mesh (so it adds no node) and is
-    linear between them, as the consistent load vector of ``StickModel.static`` takes
+    The load is sampled at ``stations`` (default: the nodes of the model's own mesh, so
+    that it adds no node; pass the nodes of the mesh you solve on, e.g. ``modes.x``) and
+    is linear between them, as the consistent load vector of ``StickModel.static`` takes
     it: the step of diameter at a bay boundary is smeared over the two elements beside
     it (an O(h) error in the load distribution; the resultant is kept to the
-    trapezoidal rule).
+    trapezoidal rule). At a bay boundary the diameter is the mean of the two bays.
     """
     _positive("drag_coefficient", drag_coefficient)
     _positive("air_density", air_density)
@@ -151,9 +153,16 @@ def wind_loading(model, profile: WindProfile, base_station: float, base_height: 
     d_bay = np.asarray(model.diameter, float)
     if d_bay.size == 0 or not np.all(d_bay > 0):
         raise InputError("diameter", model.diameter, "every bay needs a diameter > 0")
-    from beams.assembly import assemble_model
+    if stations is None:
+        from beams.assembly import assemble_model
 
-    x = assemble_model(model).mesh.x
+        x = assemble_model(model).mesh.x
+    else:
+        x = np.asarray(stations, float)
+        if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0):
+            raise InputError("stations", x.shape, "must be >= 2 increasing stations")
+        if x[0] < model.stations[0] or x[-1] > model.stations[-1]:
+            raise InputError("stations", (x[0], x[-1]), "must lie on the vehicle")
     z = base_height + (base_station - x)
     speed = profile.at(z)
     bay = np.clip(np.searchsorted(model.stations, x, side="right") - 1, 0, len(d_bay) - 1)

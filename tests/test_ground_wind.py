@@ -143,3 +143,21 @@ def test_random_response_refuses_unnormalized_modes(setup):
     v, cfg, modes, _ = setup
     with pytest.raises(InputError, match="normalization"):
         analyse(cfg, modes.normalized("tip"), v.launcher.x, v.launcher.height)
+
+
+@pytest.mark.parametrize("stations", [[0.0], [0.0, 5.0, 5.0], [-1.0, 10.0], [0.0, 31.0]])
+def test_wind_loading_bad_sample_stations_name_the_field(stations):
+    from loads.wind import WindProfile, wind_loading
+
+    model = default_vehicle().configuration("launcher").model
+    with pytest.raises(InputError, match="stations"):
+        wind_loading(model, WindProfile(), 30.0, 3.0, stations=stations)
+
+
+def test_wind_loading_at_given_stations_matches_the_default_sampling_on_its_nodes():
+    from loads.wind import WindProfile, wind_loading
+
+    model = default_vehicle().configuration("launcher").model
+    own = wind_loading(model, WindProfile(), 30.0, 3.0)
+    given = wind_loading(model, WindProfile(), 30.0, 3.0, stations=own.x[::2])
+    np.testing.assert_array_equal(given.drag, own.drag[::2])
