@@ -13,11 +13,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-
-def _vehicle(vehicle: str | None):
-    from loads.vehicle import default_vehicle, load_vehicle
-
-    return default_vehicle() if vehicle is None else load_vehicle(vehicle)
+from loads.vehicle import vehicle_from
 
 
 def _at_bay_stations(element_x: np.ndarray, values: np.ndarray, stations: np.ndarray):
@@ -33,7 +29,7 @@ def _release_case(vehicle: str | None, speed: float = 26.8224, exponent: float =
     from loads.release import launch_in_wind
     from loads.wind import WindProfile
 
-    v = _vehicle(vehicle)
+    v = vehicle_from(vehicle)
     st = launch_in_wind(v, WindProfile(speed=speed, exponent=exponent), cd, n_modes,
                         (float(zeta),), constrained_modes, duration)
     x = st.system.model.stations
@@ -48,7 +44,7 @@ def _release_case(vehicle: str | None, speed: float = 26.8224, exponent: float =
 
 def _modes_case(vehicle: str | None, config: str = "flight", time: float = 0.0,
                 n: int = 8) -> dict:
-    cfg = _vehicle(vehicle).configuration(config, time)
+    cfg = vehicle_from(vehicle).configuration(config, time)
     md = cfg.modes(n)
     return {"stations_outputs": {},
             "scalars": {f"f{i + 1}_Hz": float(f) for i, f in enumerate(md.frequency)}}
@@ -61,7 +57,7 @@ def _ground_wind_case(vehicle: str | None, speed: float = 26.8224, exponent: flo
     from loads.ground_wind import ground_wind_loads
     from loads.wind import WindProfile
 
-    v = _vehicle(vehicle)
+    v = vehicle_from(vehicle)
     gw = ground_wind_loads(v, WindProfile(speed=speed, exponent=exponent), zeta=zeta,
                            n_modes=n_modes, method=method,
                            correlation_diameters=correlation_diameters,
@@ -83,7 +79,7 @@ def _shock_case(vehicle: str | None, peak_g: float = 0.5, duration: float = 0.05
     """Half-sine lateral ground shock on the launcher: the modal bounds of the moment."""
     from loads.shock_bounds import base_participation, conservatism, half_sine
 
-    v = _vehicle(vehicle)
+    v = vehicle_from(vehicle)
     cfg = v.configuration("launcher", 0.0)
     modes = cfg.modes(n_modes)
     gamma = base_participation(cfg.model, modes, (cfg.thrust_station,))
@@ -106,7 +102,7 @@ def _gust_case(vehicle: str | None, time: float = 60.0, velocity: float = 350.0,
     from loads.flight_response import gust_response
     from loads.gust import FlightCondition
 
-    v = _vehicle(vehicle)
+    v = vehicle_from(vehicle)
     fm = flight_model(v, FlightCondition(time, velocity, density), n_modes=n_modes)
     r = gust_response(fm, shape, amplitude, length)
     x = v.configuration("flight", time).model.stations

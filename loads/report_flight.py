@@ -22,7 +22,7 @@ from loads.flight_response import (
 )
 from loads.flight_stability import StabilityTable, stability
 from loads.gust import FlightCondition
-from loads.vehicle import default_vehicle, default_vehicle_path, load_vehicle
+from loads.vehicle import default_vehicle_path, vehicle_from
 
 
 @dataclass(frozen=True)
@@ -96,7 +96,7 @@ def run_flight(vehicle_file: Path | None, out: Path, time: float = 60.0,
     """Build the model, its stability table, the gust and rms responses; write
     ``flight_poles.csv``, ``flight_gust_peaks.csv``, ``flight_gust.csv``,
     ``flight_gust.png`` and ``flight_loop.png`` under ``out``."""
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     control = read_control(default_vehicle_path() if vehicle_file is None else vehicle_file)
     model = flight_model(vehicle, FlightCondition(time, velocity, density), control,
                          n_modes)

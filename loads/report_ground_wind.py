@@ -18,7 +18,7 @@ from loads.ground_wind import (
     resultant_vs_speed,
 )
 from loads.spectra import reynolds_number, shedding_frequency
-from loads.vehicle import default_vehicle, load_vehicle
+from loads.vehicle import vehicle_from
 from loads.wind import SEED_WIND_SPEED, WindProfile
 
 #: Speeds of the resultant-vs-speed sweep (m/s): 2 to 50 m/s by 1 m/s, which crosses
@@ -95,7 +95,7 @@ def run_ground_wind(vehicle_file: Path | None, out: Path, speed: float = SEED_WI
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     profile = WindProfile(speed=speed, reference_height=reference_height, exponent=exponent)
     opts: dict[str, Any] = dict(zeta=zeta, method=method, n_modes=n_modes,
                                 correlation_diameters=correlation_diameters,

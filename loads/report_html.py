@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from loads.campaign import package_version
-from loads.vehicle import default_vehicle, default_vehicle_path, load_vehicle
+from loads.vehicle import default_vehicle_path, vehicle_from
 
 
 @dataclass(frozen=True)
@@ -136,7 +136,7 @@ def run_report(vehicle_file: Path | None, out: Path, progress: bool = False,
     """Run ``analyses`` on the vehicle and write ``out/report.html``."""
     from tqdm.auto import tqdm
 
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     sections = []

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from beams.modes import Modes
-from loads.vehicle import Configuration, default_vehicle, load_vehicle
+from loads.vehicle import Configuration, vehicle_from
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,7 @@ def run_modes(vehicle_file: Path | None, config: str, time: float, n: int,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     cfg = vehicle.configuration(config, time)
     modes = cfg.modes(n)
     stem = f"modes_{config}" + (f"_t{time:g}" if config == "flight" else "")

@@ -12,7 +12,7 @@ import numpy as np
 from beams.nastran import DeckReadBack, read_back, write_bdf
 from beams.properties import MassProperties
 from fem.export import write_table_csv
-from loads.vehicle import Configuration, default_vehicle, load_vehicle
+from loads.vehicle import Configuration, vehicle_from
 
 
 @dataclass(frozen=True)
@@ -99,7 +99,7 @@ def run_nastran(vehicle_file: Path | None, config: str, time: float, out: Path,
                 n_modes: int | None = 12, axial: bool = False) -> NastranRun:
     """Write ``nastran_<config>[_t<time>].bdf`` and its mass-property comparison CSV
     under ``out``; read the deck back with pyNastran."""
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     cfg = vehicle.configuration(config, time)
     stem = f"nastran_{config}" + (f"_t{time:g}" if config == "flight" else "")
     out = Path(out)

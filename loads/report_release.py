@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from loads.release import LaunchStudy, launch_in_wind
-from loads.vehicle import default_vehicle, load_vehicle
+from loads.vehicle import vehicle_from
 from loads.wind import WindProfile
 
 if TYPE_CHECKING:
@@ -107,7 +107,7 @@ def run_release(vehicle_file: Path | None, out: Path, speed: float, exponent: fl
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     profile = WindProfile(speed=speed, reference_height=reference_height, exponent=exponent)
     dampings = (0.0, zeta) if zeta > 0 else (0.0,)
     study = launch_in_wind(vehicle, profile, drag_coefficient, n_modes, dampings,

@@ -25,7 +25,7 @@ from loads.shock_bounds import (
     conservatism,
     default_pulse,
 )
-from loads.vehicle import default_vehicle, load_vehicle
+from loads.vehicle import vehicle_from
 
 # Spectrum plot: 0.1-200 Hz, 200 log-spaced points (the launcher modes lie in 0.5-60 Hz).
 _SPECTRUM_FREQUENCIES = np.geomspace(0.1, 200.0, 200)
@@ -118,7 +118,7 @@ def run_shock(vehicle_file: Path | None, out: Path, n_modes: int = 12,
     import matplotlib
 
     matplotlib.use("Agg")
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     cfg = vehicle.configuration("launcher", 0.0)
     modes = cfg.modes(n_modes)
     gamma = base_participation(cfg.model, modes, (cfg.thrust_station,))

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from loads.thrust_study import ReleaseStudy, release_study
-from loads.vehicle import default_vehicle, load_vehicle
+from loads.vehicle import vehicle_from
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ def run_thrust(vehicle_file: Path | None, out: Path, dt: float | None = None) ->
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    vehicle = default_vehicle() if vehicle_file is None else load_vehicle(vehicle_file)
+    vehicle = vehicle_from(vehicle_file)
     study = release_study(vehicle, dt=dt)
     out = Path(out)
     files = [study.to_csv(out / "thrust_release_study.csv")]

@@ -269,6 +269,12 @@ def default_vehicle() -> Vehicle:
         return load_vehicle(p)
 
 
+def vehicle_from(path: str | Path | None) -> Vehicle:
+    """The vehicle in ``path``, or the embedded default vehicle when ``path`` is None
+    (what every command does with its ``--vehicle`` option)."""
+    return default_vehicle() if path is None else load_vehicle(path)
+
+
 def default_vehicle_path() -> Path:
     return Path(str(resources.files("loads") / "data" / "default_vehicle.toml"))
 
