@@ -256,13 +256,12 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
     if dt is None:
         dt = 2 * np.pi / omega[-1] / 20
     n_steps = int(np.ceil(duration / dt)) + 1
-    M = system.assembled.mass
     responses = {}
     for s in starts:
         g = np.full((1, n_steps), 1.0 if s.wind_after_release else 0.0)
         case = LoadCase(system.patterns, g, float(dt))
         for z in dampings:
-            responses[(s.name, float(z))] = release_response(system, M, case, s, float(z))
+            responses[(s.name, float(z))] = release_response(system, case, s, float(z))
     return LaunchStudy(wind=wind, launcher_modes=launcher_modes, free_modes=md,
                         system=system, starts=starts, responses=responses,
                         duration=float(duration), dt=float(dt))
@@ -290,7 +289,7 @@ def _mode_starts(modes: Modes, count: int, drag: ReleaseStart,
     return tuple(out)
 
 
-def release_response(system: ModalSystem, mass, case: LoadCase, start: ReleaseStart,
+def release_response(system: ModalSystem, case: LoadCase, start: ReleaseStart,
                      zeta: float) -> ReleaseResponse:
     """Transient from ``start`` under ``case`` (the drag, or nothing), for 1..n modes."""
     md = system.modes
@@ -299,7 +298,7 @@ def release_response(system: ModalSystem, mass, case: LoadCase, start: ReleaseSt
         raise InputError("start.displacement", start.displacement.shape,
                          f"must be a DOF vector of the free-free modes' mesh "
                          f"({md.vectors.shape[0]},)")
-    a = md.left_vectors[:, el].T @ (mass @ start.displacement)
+    a = md.left_vectors[:, el].T @ (system.assembled.mass @ start.displacement)
     # The default dt resolves the highest mode kept; a coarser user dt is reported by
     # the solver's CoarseStepWarning.
     hist = integrate(system, case, zeta, q0=a)
