@@ -10,32 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fem.checks import finite, non_negative, positive
 from fem.errors import InputError
-
-
-def finite(field: str, value: float) -> float:
-    """Return ``value`` as float, or raise naming ``field`` if it is not finite."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(field, value, "must be a number") from None
-    if not np.isfinite(v):
-        raise InputError(field, value, "must be finite")
-    return v
-
-
-def positive(field: str, value: float) -> float:
-    v = finite(field, value)
-    if v <= 0:
-        raise InputError(field, value, "must be > 0")
-    return v
-
-
-def non_negative(field: str, value: float) -> float:
-    v = finite(field, value)
-    if v < 0:
-        raise InputError(field, value, "must be >= 0")
-    return v
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from beams import element
-from beams.attachments import finite
+from fem.checks import finite
 from fem.errors import InputError
 
 if TYPE_CHECKING:

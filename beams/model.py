@@ -7,15 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from beams.attachments import (
-    Clamp,
-    GroundSpring,
-    Joint,
-    PointMass,
-    SloshMass,
-    finite,
-    positive,
-)
+from beams.attachments import Clamp, GroundSpring, Joint, PointMass, SloshMass
+from fem.checks import finite, integer, positive, real_array
 from fem.errors import InputError
 
 if TYPE_CHECKING:
@@ -26,7 +19,7 @@ if TYPE_CHECKING:
 
 def _bay_array(name: str, values, n_bays: int, *, allow_zero: bool = False,
                allow_inf: bool = False) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(values, dtype=float))
+    arr = np.atleast_1d(real_array(name, values))
     if arr.size == 1 and n_bays > 1:
         arr = np.full(n_bays, arr.item())
     if arr.shape != (n_bays,):
@@ -91,7 +84,7 @@ class StickModel:
     name: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
-        x = np.atleast_1d(np.asarray(self.stations, dtype=float))
+        x = np.atleast_1d(real_array("stations", self.stations))
         if x.ndim != 1 or x.size < 2:
             raise InputError("stations", x, "needs at least two stations")
         if not np.all(np.isfinite(x)):
@@ -135,14 +128,10 @@ class StickModel:
         """A uniform beam from station 0 to ``length``: one bay of ``n_elements`` equal
         elements (attachments anywhere add nodes; the subdivision adapts around them)."""
         positive("length", length)
-        if not isinstance(n_elements, (int, np.integer)) or n_elements < 1:
-            raise InputError("n_elements", n_elements, "must be an integer >= 1")
-        def bay(v: float) -> np.ndarray:
-            return np.array([float(v)])
-
+        integer("n_elements", n_elements, minimum=1)
         kwargs.setdefault("elements_per_bay", int(n_elements))
-        return cls(stations=np.array([0.0, float(length)]), EI=bay(EI), KAG=bay(KAG),
-                   rhoA=bay(rhoA), rhoI=bay(rhoI), **kwargs)
+        return cls(stations=np.array([0.0, float(length)]), EI=[EI], KAG=[KAG],
+                   rhoA=[rhoA], rhoI=[rhoI], **kwargs)
 
     def clamp(self, x: float) -> StickModel:
         """Hold deflection and rotation at zero at station ``x``."""

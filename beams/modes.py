@@ -146,8 +146,8 @@ class Modes:
                 "frequency_hz": float(self.frequency[i]),
                 "kind": self.kind[i],
                 "generalized_mass_tip": tip[i],
-                "effective_mass_kg": float(self.effective_mass[i, 0]),
-                "effective_pitch_inertia_kgm2": float(self.effective_mass[i, 1]),
+                "effective_mass": float(self.effective_mass[i, 0]),
+                "effective_pitch_inertia": float(self.effective_mass[i, 1]),
                 "slosh_energy_fraction": float(self.slosh_energy[i]),
             })
         return rows
@@ -169,7 +169,7 @@ class Modes:
         """Write deflection and rotation shapes at every node to CSV (one column each)."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        head = ["x_m"] + [f"u_{i + 1}" for i in range(self.n)] + [
+        head = ["x"] + [f"u_{i + 1}" for i in range(self.n)] + [
             f"psi_{i + 1}" for i in range(self.n)]
         data = np.column_stack([self.x, self.deflection, self.rotation])
         np.savetxt(path, data, delimiter=",", header=",".join(head), comments="")
@@ -196,41 +196,56 @@ class Modes:
         vertices = np.arange(n_nodes, len(points))
         return write_vtu(path, points, lines, data, vertices=vertices)
 
-    def plot(self, modes: list[int] | None = None) -> Figure:
+    def plot(self, modes: list[int] | None = None, length_unit: str = "") -> Figure:
         """One panel per mode (1-based numbers; default: the elastic modes, at most 12):
         beam deflection and the slosh masses' absolute displacement (markers on stems),
-        scaled together to a unit maximum."""
+        scaled together to a unit maximum. A pyplot figure (:func:`draw` draws the same
+        on a figure of your own)."""
         import matplotlib.pyplot as plt
 
+        numbers = self._plot_numbers(modes)
+        cols = 2 if len(numbers) > 1 else 1
+        rows = -(-len(numbers) // cols)
+        fig = plt.figure(figsize=(5.5 * cols, 1.9 * rows + 0.6), layout="constrained")
+        return self.draw(fig, numbers, length_unit)
+
+    def _plot_numbers(self, modes: list[int] | None) -> list[int]:
         if modes is None:
             modes = list(range(self.n_rigid + 1, min(self.n, self.n_rigid + 12) + 1))
         if not modes:
             raise InputError("modes", modes, "no mode to plot")
+        return list(modes)
+
+    def draw(self, fig: Figure, modes: list[int] | None = None, length_unit: str = ""
+             ) -> Figure:
+        """:meth:`plot` on the given (empty) figure; returns it."""
+        modes = self._plot_numbers(modes)
         cols = 2 if len(modes) > 1 else 1
         rows = -(-len(modes) // cols)
-        fig, axes = plt.subplots(rows, cols, figsize=(5.5 * cols, 1.9 * rows + 0.6),
-                                 sharex=True, squeeze=False)
+        axes = fig.subplots(rows, cols, sharex=True, squeeze=False)
         nodes = [int(np.argmin(np.abs(self.x - xs))) for xs in self.slosh_x]
         for ax, m in zip(axes.flat, modes):
             i = m - 1
             u = self.deflection[:, i]
             w = u[nodes] + self.slosh_displacement[:, i]
             scale = max(np.abs(u).max(), np.abs(w).max() if len(w) else 0.0) or 1.0
-            ax.plot(self.x, u / scale, color="C0", lw=1.6)
+            ax.plot(self.x, u / scale, color="C0", lw=1.6, label="beam deflection")
             for xs, un, wn in zip(self.slosh_x, u[nodes], w):
                 ax.plot([xs, xs], [un / scale, wn / scale], color="C1", lw=0.8)
             if len(w):
-                ax.plot(self.slosh_x, w / scale, "o", color="C1", ms=4)
+                ax.plot(self.slosh_x, w / scale, "o", color="C1", ms=4,
+                        label="slosh masses")
             ax.axhline(0, color="0.6", lw=0.6)
             ax.set_ylim(-1.15, 1.15)
             ax.set_title(f"mode {m}: {self.frequency[i]:.3f} Hz ({self.kind[i]})", fontsize=9)
             ax.grid(alpha=0.3)
+        axes.flat[0].legend(fontsize=7, loc="lower left")
         for ax in axes.flat[len(modes):]:
             ax.set_visible(False)
+        unit = f" ({length_unit})" if length_unit else ""
         for ax in axes[-1]:
-            ax.set_xlabel("station x from nose (m)")
+            ax.set_xlabel(f"station x from nose{unit}")
         fig.supylabel("deflection (unit max)", fontsize=9)
-        fig.tight_layout()
         return fig
 
 

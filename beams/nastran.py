@@ -80,14 +80,16 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from beams.assembly import assemble_model
+from fem import checks
 from fem.errors import InputError
 
 if TYPE_CHECKING:
     from beams.model import StickModel
 
 EXTRA = "missile-dynamics[nastran]"
-# Reference material: the aluminium of the default vehicle's station table (SI, Pa), so
-# that its sections read back as the real tube areas and K1 = 0.5 of a thin tube.
+# Reference material when none is given: aluminium in SI (Pa). Any positive E, G give the
+# same EI, KAG, EA (they only split the products); loads.report.nastran passes the
+# vehicle's own material in its units.
 DEFAULT_MODULUS = 72.0e9
 DEFAULT_SHEAR_MODULUS = 27.5e9
 # pyNastran reads a blank PBAR K1/K2 (NASTRAN: infinite shear stiffness) as this value.
@@ -129,8 +131,8 @@ def section_map(model: StickModel, axial: bool = False, modulus: float = DEFAULT
     module docstring). Raises :class:`InputError` when the area cannot be set: with
     ``axial=True`` the model needs ``EA``; otherwise ``EA`` or ``diameter``.
     """
-    E = _positive_modulus("modulus", modulus)
-    G = _positive_modulus("shear_modulus", shear_modulus)
+    E = checks.positive("modulus", modulus)
+    G = checks.positive("shear_modulus", shear_modulus)
     if model.EA is not None:
         area, source = model.EA / E, "EA"
     elif axial:
@@ -376,16 +378,6 @@ def _large_field_spring(deck: Any) -> Any:
         return card
 
     return add
-
-
-def _positive_modulus(name: str, value: float) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "must be a number") from None
-    if not (np.isfinite(v) and v > 0):
-        raise InputError(name, value, "must be finite and > 0")
-    return v
 
 
 def _check_modes(n_modes: int | None) -> int | None:

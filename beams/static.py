@@ -8,10 +8,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from beams.assembly import assemble_model
-from beams.attachments import finite
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
 from beams.loading import checked, load_vectors
 from fem import static_solve, surviving_rigid_modes
+from fem.checks import finite
 
 if TYPE_CHECKING:
     from beams.model import StickModel

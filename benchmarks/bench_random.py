@@ -1,6 +1,6 @@
 """Benchmark: full double-sum random response, 30 modes, 200 stations.
 
-Ours (`loads.random_response.modal_covariance`, "full": the modal covariance on the
+Ours (`loads.response.random_response.modal_covariance`, "full": the modal covariance on the
 resonance-clustered Gauss grid, then ``R C R^T`` per station) side by side with what a
 user would write in plain numpy: the response PSD ``|sum_n R_n H_n W_n|^2 P`` of every
 station on a uniform frequency grid, integrated with ``np.trapezoid``. The uniform grid is
@@ -22,9 +22,9 @@ import time
 
 import numpy as np
 
-from loads.ground_wind import analyse
-from loads.random_response import frequency_grid, modal_covariance
-from loads.spectra import GustSpectrum, InputPSD
+from loads.analyses.ground_wind import analyse
+from loads.response.random_response import frequency_grid, modal_covariance
+from loads.environment.spectra import GustSpectrum, InputPSD
 from loads.vehicle import default_vehicle
 
 N_MODES, N_STATIONS, ZETA = 30, 200, 0.01

@@ -36,7 +36,7 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import signal as sps  # noqa: E402
 
-from loads import shock  # noqa: E402
+from loads.response import shock_spectra as shock  # noqa: E402
 
 N_SAMPLES, N_FREQ, RATE, Q = 1_000_000, 200, 10_000.0, 10.0
 

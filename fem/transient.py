@@ -74,6 +74,7 @@ import numpy as np
 from scipy import linalg, sparse
 from scipy.sparse import linalg as splinalg
 
+from fem.checks import finite_array, positive
 from fem.errors import InputError, ModelError
 
 # Samples cannot represent an oscillation above the Nyquist frequency: w h > pi.
@@ -173,7 +174,7 @@ class ModalTransient:
         zeta = _nonnegative_vector("zeta", self.zeta)
         if zeta.shape != omega.shape:
             raise InputError("zeta", zeta.shape, f"must have the shape of omega {omega.shape}")
-        dt = _positive_scalar("dt", self.dt)
+        dt = positive("dt", self.dt)
         _warn_above_nyquist(omega, dt)
         transition, load_start, load_end = _step_coefficients(omega, zeta, dt)
         for name, value in (
@@ -205,7 +206,7 @@ class ModalTransient:
         ModalResponse
         """
         n = self.n_modes
-        p = _finite_array("force", force)
+        p = finite_array("force", force)
         if p.ndim != 2 or p.shape[0] != n or p.shape[1] < 1:
             raise InputError("force", p.shape, f"must have shape ({n}, n_steps >= 1)")
         q_start = _initial("q0", q0, n)
@@ -247,8 +248,8 @@ def modal_force(left_vectors: np.ndarray, force: np.ndarray) -> np.ndarray:
     -------
     ndarray, shape (n_modes, n_steps)
     """
-    Y = _finite_array("left_vectors", left_vectors)
-    F = _finite_array("force", force)
+    Y = finite_array("left_vectors", left_vectors)
+    F = finite_array("force", force)
     if Y.ndim != 2 or F.ndim != 2 or F.shape[0] != Y.shape[0]:
         raise InputError(
             "force", F.shape, f"must be 2-D with as many rows as left_vectors {Y.shape}"
@@ -263,7 +264,7 @@ def uniform_step(t: np.ndarray) -> float:
     (a force-sample time error that changes the response by about a millionth of a
     step's force increment) plus ``16 eps max|t|`` (the rounding of ``t`` itself).
     """
-    times = _finite_array("t", t)
+    times = finite_array("t", t)
     if times.ndim != 1 or times.size < 2:
         raise InputError("t", times.shape, "must be a 1-D time vector of >= 2 samples")
     if np.any(np.diff(times) <= 0):
@@ -475,10 +476,10 @@ def newmark(
     """
     M, C, K = _square_matrices(mass, damping, stiffness)
     n_dof = M.shape[0]
-    F = _finite_array("force", force)
+    F = finite_array("force", force)
     if F.ndim != 2 or F.shape[0] != n_dof or F.shape[1] < 1:
         raise InputError("force", F.shape, f"must have shape ({n_dof}, n_steps >= 1)")
-    h = _positive_scalar("dt", dt)
+    h = positive("dt", dt)
     x = np.empty((F.shape[1], n_dof))
     v = np.empty_like(x)
     a = np.empty_like(x)
@@ -502,7 +503,7 @@ def _square_matrices(*matrices: Any) -> list[Any]:
         out = [sparse.csr_array(a, dtype=float) for a in matrices]
         data = [a.data for a in out]
     else:
-        out = [_finite_array(name, a) for name, a in zip(names, matrices)]
+        out = [finite_array(name, a) for name, a in zip(names, matrices)]
         data = out
     shape = out[2].shape
     for name, a, values in zip(names, out, data):
@@ -536,18 +537,8 @@ def _factorize(A: Any, name: str):
 # --- validation --------------------------------------------------------------------
 
 
-def _finite_array(name: str, value: Any) -> np.ndarray:
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(name, value, "must be an array of real numbers") from None
-    if not np.all(np.isfinite(array)):
-        raise InputError(name, "non-finite entries", "must be finite")
-    return array
-
-
 def _nonnegative_vector(name: str, value: Any) -> np.ndarray:
-    array = _finite_array(name, value)
+    array = finite_array(name, value)
     if array.ndim != 1 or array.size < 1:
         raise InputError(name, array.shape, "must be a 1-D array of >= 1 entries")
     if np.any(array < 0):
@@ -555,17 +546,10 @@ def _nonnegative_vector(name: str, value: Any) -> np.ndarray:
     return array
 
 
-def _positive_scalar(name: str, value: Any) -> float:
-    array = _finite_array(name, value)
-    if array.ndim != 0 or not array > 0:
-        raise InputError(name, value, "must be a finite scalar > 0")
-    return float(array)
-
-
 def _initial(name: str, value: Any, n: int) -> np.ndarray:
     if value is None:
         return np.zeros(n)
-    array = _finite_array(name, value)
+    array = finite_array(name, value)
     if array.shape != (n,):
         raise InputError(name, array.shape, f"must have shape ({n},)")
     return array

@@ -1,15 +1,30 @@
-"""Command line: ``missile-dynamics <analysis>``; every analysis runs with no arguments on
-the embedded default vehicle, prints a table, and writes CSV and figures under --out."""
+"""Command line: ``missile-dynamics <analysis>``. Every analysis runs with no arguments on
+the embedded default vehicle, prints a table, and writes CSV and figures under --out.
+
+The options of each subcommand are generated from its options class in
+:mod:`loads.options` (one default each, shared with the report and campaigns); an option
+left out takes the vehicle file's ``[analysis.<name>]`` value, else the package default.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+import typing
+from dataclasses import MISSING, fields
 from pathlib import Path
+from typing import Any, Literal
 
 from fem.errors import InputError, ModelError
-from loads.report_modes import run_modes
+from loads.campaign import default_campaign_path, load_campaign, run_campaign
+from loads.options import Options, merged
+from loads.report.campaign import campaign_output
+from loads.report.check import check_output
+from loads.report.html import run_report
+from loads.report.output import Output
+from loads.report.sections import ANALYSES, REPORT_ANALYSES
+from loads.vehicle import vehicle_from
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -21,6 +36,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.run(args)
     except (InputError, ModelError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as err:  # an optional extra is missing: name it
         print(f"error: {err}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into head & co.
@@ -35,56 +53,36 @@ def _parser() -> argparse.ArgumentParser:
         "Every subcommand runs on the embedded default vehicle when given no vehicle file.",
     )
     sub = p.add_subparsers(title="analyses", metavar="<analysis>")
+    for a in ANALYSES.values():
+        s = sub.add_parser(a.name, help=_first_line(a.options),
+                           description=(a.options.__doc__ or "").strip())
+        _common(s)
+        _option_flags(s, a.options)
+        s.set_defaults(run=_analysis, analysis=a.name)
 
-    m = sub.add_parser("modes", help="bending-sloshing modes (flight at t=0 by default)",
-                       description="Lateral bending-sloshing modes of the vehicle.")
-    _common(m)
-    m.add_argument("--config", choices=("launcher", "flight"), default="flight",
-                   help="on the launcher at lift-off, or free-free in flight (default)")
-    m.add_argument("--time", type=float, default=0.0,
-                   help="flight time in s from lift-off (default 0)")
-    m.add_argument("-n", type=int, default=12, help="number of modes, rigid included (12)")
-    m.set_defaults(run=_modes)
-
-    t = sub.add_parser("thrust", help="thrust build-up / release study (seed Fig. 22 cases)",
-                       description="Axial loads of the thrust build-up transient for release "
-                       "at low and intermediate thrust, undamped, and at full thrust.")
-    _common(t)
-    t.add_argument("--dt", type=float, default=None,
-                   help="output interval in s (default: 1/20 of the highest mode's period)")
-    t.set_defaults(run=_thrust)
-
-    r = sub.add_parser("release", help="launch in a wind: post-release moments (seed Figs. 19-20)",
-                       description="Release of the vehicle bent on its launcher by a steady "
-                       "wind (and from its constrained modes): free-free transient with the "
-                       "drag still acting, peak moments by mode acceleration vs mode count.")
-    _common(r)
-    _wind(r, 0.0, "power-law profile exponent (default 0: uniform, as seed Fig. 17 and "
-                  "ground-wind; 1/7 for open terrain)")
-    r.add_argument("--cd", type=float, default=0.55, help="steady drag coefficient (0.55)")
-    r.add_argument("--zeta", type=float, default=0.02,
-                   help="post-release modal damping run beside the undamped case (0.02)")
-    r.add_argument("-n", type=int, default=10,
-                   help="free-free elastic modes kept, slosh included (default 10)")
-    r.add_argument("--constrained", type=int, default=3,
-                   help="launcher bending modes used as extra starts (default 3)")
-    r.add_argument("--duration", type=float, default=None,
-                   help="transient length in s (default 5 periods of the first bending mode)")
-    r.set_defaults(run=_release)
-
-    rp = sub.add_parser("report", help="the vehicle loads report (HTML): every standard analysis",
-                        description="Run the standard analyses of the vehicle (modes, ground "
-                        "winds, launch in a wind, thrust build-up, shock bounds, flight) and "
-                        "write one self-contained HTML report plus each analysis' CSV files.")
+    rp = sub.add_parser("report", help="the vehicle loads report (HTML): every standard "
+                        "analysis", description="Run the standard analyses of the vehicle "
+                        "(modes on the launcher and at its flight times, ground winds, launch "
+                        "in a wind, thrust build-up, shock bounds, flight) and write one "
+                        "self-contained HTML report plus each analysis' CSV files. Each "
+                        "section's main options are --<analysis>-<option>.")
     _common(rp)
+    rp.add_argument("--sections", default=",".join(REPORT_ANALYSES),
+                    help="comma-separated analyses to include (default: "
+                    f"{','.join(REPORT_ANALYSES)})")
+    for a in ANALYSES.values():
+        if a.name in REPORT_ANALYSES:
+            _option_flags(rp, a.options, prefix=a.name, main_only=True)
     rp.set_defaults(run=_report)
 
     c = sub.add_parser("campaign", help="run a load-case matrix and envelope it",
                        description="Run every case of a campaign file (default: the "
-                       "embedded GTS-2 campaign), storing each result on disk so that an "
+                       "embedded campaign), storing each result on disk so that an "
                        "interrupted run resumes; print and write the envelopes.")
     c.add_argument("file", nargs="?", type=Path, default=None,
-                   help="campaign TOML (default: loads/data/default_campaign.toml)")
+                   help="campaign TOML (default: the embedded default campaign)")
+    c.add_argument("--vehicle", type=Path, default=None,
+                   help="vehicle TOML file, replacing the one the campaign names")
     c.add_argument("--out", type=Path, default=Path("missile-dynamics-out/campaign"),
                    help="output directory (default ./missile-dynamics-out/campaign)")
     c.add_argument("--store", type=Path, default=None,
@@ -99,161 +97,129 @@ def _parser() -> argparse.ArgumentParser:
                    help="print the cases and envelopes as JSON on stdout instead of text")
     c.set_defaults(run=_campaign)
 
-    g = sub.add_parser("ground-wind", help="ground-wind loads on the launcher (seed Fig. 17)",
-                       description="Steady drag and random vortex-shedding lift and drag "
-                       "moments of the vehicle on its launcher, combined by seed eq. 46.")
-    _common(g)
-    _wind(g, 0.0, "power-law profile exponent (default 0: uniform, as seed Fig. 17)")
-    g.add_argument("--zeta", type=float, default=0.01,
-                   help="modal damping ratio of the launcher modes (default 0.01)")
-    g.add_argument("--method", choices=("full", "diagonal", "miles"), default="full",
-                   help="random-response integration (default full double sum)")
-    g.add_argument("-n", type=int, default=12, help="launcher modes kept (default 12)")
-    g.add_argument("--correlation", type=float, default=None,
-                   help="span-wise correlation length in diameters (default: fully "
-                        "correlated, seed eq. 34)")
-    g.add_argument("--exposure", type=float, default=None,
-                   help="exposure time in s: Davenport expected peak instead of 3 sigma")
-    g.set_defaults(run=_ground_wind)
-
-    s = sub.add_parser("shock", help="ground-shock bounds on the launcher (seed sec. 5.4)",
-                       description="Shock-spectrum bounds (ABS, SRSS, NRL, CQC) of the "
-                       "bending moment of the vehicle on its launcher under a lateral "
-                       "ground-shock pulse (default: 0.5 g, 50 ms half-sine), against the "
-                       "exact modal time history.")
-    _common(s)
-    s.add_argument("-n", type=int, default=12, help="launcher modes kept (default 12)")
-    s.add_argument("--zeta", type=float, default=0.02,
-                   help="modal damping ratio of every mode (default 0.02)")
-    s.set_defaults(run=_shock)
-
-    fl = sub.add_parser("flight", help="in-flight stability and gust loads (seed Figs. 10-14)",
-                        description="Coupled rigid-body, bending-sloshing, engine, actuator "
-                        "and autopilot model at maximum dynamic pressure: closed-loop poles, "
-                        "loop margins at the actuator command, 1-cosine gust response "
-                        "(mode acceleration) and rms loads in a Dryden gust.")
-    _common(fl)
-    fl.add_argument("--time", type=float, default=60.0,
-                    help="flight time in s (default 60: maximum dynamic pressure)")
-    fl.add_argument("--velocity", type=float, default=350.0, help="m/s (default 350)")
-    fl.add_argument("--density", type=float, default=0.44, help="kg/m^3 (default 0.44)")
-    fl.add_argument("-n", type=int, default=10,
-                    help="elastic bending-sloshing modes (default 10)")
-    fl.add_argument("--gust", choices=("1-cosine", "triangular"), default="1-cosine",
-                    help="discrete gust shape (default 1-cosine)")
-    fl.set_defaults(run=_flight)
-
-    na = sub.add_parser("nastran", help="NASTRAN bulk-data deck of the stick model (pyNastran)",
-                        description="Write the lateral stick model as a NASTRAN deck (GRID, "
-                        "CBAR, CONM2, CELAS2, SPC1; SOL 103), read it back with pyNastran "
-                        "and compare its mass properties with ours. Needs the [nastran] extra.")
-    _common(na)
-    na.add_argument("--config", choices=("launcher", "flight"), default="launcher",
-                    help="on the launcher at lift-off (default), or free-free in flight")
-    na.add_argument("--time", type=float, default=0.0,
-                    help="flight time in s from lift-off (default 0)")
-    na.add_argument("-n", type=int, default=12,
-                    help="modes requested by the EIGRL card (default 12; 0: bulk data only)")
-    na.add_argument("--axial", action="store_true",
-                    help="leave the axial DOF free (default: planar bending, T1 held)")
-    na.set_defaults(run=_nastran)
+    ck = sub.add_parser("check", help="validate a vehicle file and print its summary",
+                        description="Read a vehicle file strictly and print its units, mass "
+                        "properties per stage and per body, and what each analysis will "
+                        "use; exit 2 with a one-line error if the file is not valid.")
+    ck.add_argument("--vehicle", type=Path, default=None,
+                    help="vehicle TOML file (default: the embedded default vehicle)")
+    ck.add_argument("--json", action="store_true", help="print the summary as JSON")
+    ck.set_defaults(run=_check)
     return p
+
+
+def _first_line(cls: type[Options]) -> str:
+    return (cls.__doc__ or "").strip().split("\n")[0].split(": ", 1)[-1].rstrip(".")
 
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vehicle", type=Path, default=None,
-                   help="vehicle TOML file (default: the embedded GTS-2 vehicle)")
+                   help="vehicle TOML file (default: the embedded default vehicle)")
     p.add_argument("--out", type=Path, default=Path("missile-dynamics-out"),
                    help="directory for CSV, PNG and VTU output (default ./missile-dynamics-out)")
     p.add_argument("--json", action="store_true",
                    help="print the main table as JSON on stdout instead of text")
 
 
-def _wind(p: argparse.ArgumentParser, exponent: float, exponent_help: str) -> None:
-    p.add_argument("--speed", type=float, default=26.8224,
-                   help="mean wind speed in m/s at the reference height (default 26.8224 = "
-                        "60 mph)")
-    p.add_argument("--exponent", type=float, default=exponent, help=exponent_help)
-    p.add_argument("--reference-height", type=float, default=10.0,
-                   help="height in m where --speed applies (default 10)")
+def _option_flags(p: argparse.ArgumentParser, cls: type[Options], prefix: str = "",
+                  main_only: bool = False) -> None:
+    """One flag per field of ``cls`` (``--<prefix>-<field>`` with a prefix); the value
+    is None unless given, so that the vehicle file's setting stays the default."""
+    hints = typing.get_type_hints(cls)
+    for f in fields(cls):
+        if main_only and not f.metadata.get("main"):
+            continue
+        flags = (f"--{prefix}-{f.name.replace('_', '-')}",) if prefix else \
+            (f.metadata.get("flags") or (f"--{f.name.replace('_', '-')}",))
+        hint = hints[f.name]
+        args = [a for a in typing.get_args(hint) if a is not type(None)]
+        base = hint if typing.get_origin(hint) is Literal or not args else args[0]
+        default = None if f.default is MISSING else f.default
+        unit = f.metadata.get("unit")
+        help_ = f.metadata.get("help", "") + (f", in the vehicle's {unit} unit"
+                                              .replace("_", " ") if unit else "")
+        if default is not None:
+            help_ += f" (default {default})"
+        dest = f"{prefix.replace('-', '_')}__{f.name}" if prefix else f"opt__{f.name}"
+        if base is bool:
+            p.add_argument(*flags, dest=dest, action="store_const", const=True, default=None,
+                           help=help_)
+        elif typing.get_origin(base) is Literal:
+            p.add_argument(*flags, dest=dest, choices=typing.get_args(base), default=None,
+                           help=help_)
+        else:
+            p.add_argument(*flags, dest=dest, type=base, default=None, help=help_,
+                           metavar=f.name.upper())
 
 
-def _emit(result, as_json: bool) -> int:
-    """Print an analysis result: its main table as JSON, or its text report."""
+def _given(args: argparse.Namespace, prefix: str) -> dict[str, Any]:
+    head = f"{prefix}__"
+    return {k[len(head):]: v for k, v in vars(args).items()
+            if k.startswith(head) and v is not None}
+
+
+def _emit(output: Output | Any, as_json: bool) -> None:
     if as_json:
-        json.dump(result.as_json(), sys.stdout, indent=2)
+        json.dump(output.as_json(), sys.stdout, indent=2, default=_jsonable)
         sys.stdout.write("\n")
     else:
-        print(result.text())
+        print(output.text())
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, Path):
+        return str(value)
+    if hasattr(value, "item"):  # numpy scalars
+        return value.item()
+    if isinstance(value, complex):
+        return [value.real, value.imag]
+    raise TypeError(f"not JSON-able: {type(value).__name__}")
+
+
+def _analysis(args: argparse.Namespace) -> int:
+    a = ANALYSES[args.analysis]
+    vehicle = vehicle_from(args.vehicle)
+    opts = merged(vehicle.options(a.options), _given(args, "opt"))
+    reason = a.applies(vehicle, opts)
+    if reason is not None:
+        raise InputError(f"{a.name} on {vehicle.name}", "not applicable", reason)
+    _, output = a.run(vehicle, opts, args.out, {})
+    _emit(output, args.json)
     return 0
 
 
-def _modes(args: argparse.Namespace) -> int:
-    return _emit(run_modes(args.vehicle, args.config, args.time, args.n, args.out), args.json)
-
-
-def _thrust(args: argparse.Namespace) -> int:
-    from loads.report_thrust import run_thrust
-
-    return _emit(run_thrust(args.vehicle, args.out, args.dt), args.json)
-
-
 def _report(args: argparse.Namespace) -> int:
-    from loads.report_html import run_report
-
+    vehicle = vehicle_from(args.vehicle)
+    names = tuple(s.strip() for s in args.sections.split(",") if s.strip())
+    for n in names:
+        if n not in REPORT_ANALYSES:
+            raise InputError("--sections", n, f"must be among {', '.join(REPORT_ANALYSES)}")
+    options = {n: merged(vehicle.options(ANALYSES[n].options), _given(args, n.replace("-", "_")))
+               for n in names}
     progress = not args.json and sys.stderr.isatty()
-    run = run_report(args.vehicle, args.out, progress)
+    run = run_report(vehicle, args.out, progress, names, options)
     _emit(run, args.json)
-    return 0 if run.ok else 1
+    if not run.ok:
+        print("error: failed sections: " + ", ".join(run.failed), file=sys.stderr)
+        return 1
+    return 0
 
 
 def _campaign(args: argparse.Namespace) -> int:
-    from loads.report_campaign import run_campaign_command
-
+    vehicle = None if args.vehicle is None else vehicle_from(args.vehicle)
+    campaign = load_campaign(default_campaign_path() if args.file is None else args.file,
+                             vehicle)
+    out = Path(args.out)
     progress = not args.json and sys.stderr.isatty()
-    return _emit(run_campaign_command(args.file, args.out, args.store, args.workers,
-                                      args.scheduler, progress, args.retry_failed), args.json)
+    result = run_campaign(campaign, out / "store" if args.store is None else args.store,
+                          args.workers, args.scheduler, progress, args.retry_failed)
+    _emit(campaign_output(result, out), args.json)
+    return 0
 
 
-def _release(args: argparse.Namespace) -> int:
-    from loads.report_release import run_release
-
-    return _emit(run_release(args.vehicle, args.out, args.speed, args.exponent, args.cd,
-                             args.zeta, args.n, args.constrained, args.duration,
-                             args.reference_height), args.json)
-
-
-def _flight(args: argparse.Namespace) -> int:
-    from loads.report_flight import run_flight
-
-    return _emit(run_flight(args.vehicle, args.out, args.time, args.velocity, args.density,
-                            args.n, args.gust), args.json)
-
-
-def _shock(args: argparse.Namespace) -> int:
-    from loads.report_shock import run_shock
-
-    return _emit(run_shock(args.vehicle, args.out, args.n, args.zeta), args.json)
-
-
-def _ground_wind(args: argparse.Namespace) -> int:
-    from loads.report_ground_wind import run_ground_wind
-
-    return _emit(run_ground_wind(args.vehicle, args.out, args.speed, args.exponent,
-                                 args.zeta, args.method, args.n, args.correlation,
-                                 args.exposure, args.reference_height), args.json)
-
-
-def _nastran(args: argparse.Namespace) -> int:
-    from loads.report_nastran import run_nastran
-
-    try:
-        run = run_nastran(args.vehicle, args.config, args.time, args.out,
-                          args.n if args.n != 0 else None, args.axial)
-    except ModuleNotFoundError as err:  # pyNastran not installed: name the extra
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    return _emit(run, args.json)
+def _check(args: argparse.Namespace) -> int:
+    _emit(check_output(vehicle_from(args.vehicle)), args.json)
+    return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

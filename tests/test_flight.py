@@ -11,12 +11,12 @@ from scipy.linalg import solve_continuous_lyapunov
 
 from beams import StickModel
 from fem.errors import InputError
-from loads.actuator import Actuator, RateDamping
-from loads.flight import ControlSystem, build, flight_model, read_control
-from loads.flight_response import discrete_gust, gust_response, random_gust_loads
-from loads.flight_stability import stability
+from loads.flight.actuator import Actuator, RateDamping
+from loads.flight.model import ControlSystem, build, flight_model, read_control
+from loads.flight.response import discrete_gust, gust_response, random_gust_loads
+from loads.flight.stability import stability
 from loads.gust import FlightCondition
-from loads.spectra import GustSpectrum
+from loads.environment.spectra import GustSpectrum
 from loads.vehicle import default_vehicle, default_vehicle_path
 
 COND = FlightCondition()  # the default max-q condition: t = 60 s, 350 m/s, 0.44 kg/m^3
@@ -193,7 +193,7 @@ def test_mode_acceleration_converges_to_mode_displacement_with_many_modes(vehicl
     # Truncated to the first k modes of the same response, mode acceleration is much
     # closer to the 40-mode answer than mode displacement (seed sec. 3.6).
     md_modes, el = m.system.modes, m.system.elastic
-    from loads.recovery import _element_end
+    from loads.response.recovery import _element_end
 
     e, end = _element_end(r.element_x, x)
     m_n = md_modes.moment[e, end, el]
@@ -222,7 +222,7 @@ def test_rms_gust_alpha_matches_lyapunov_with_dryden_filter(fm):
     # One-sided unit PSD per rad/s = two-sided 1/2 per rad/s: covariance rate pi.
     X = solve_continuous_lyapunov(sys.A, -np.pi * sys.B @ sys.B.T)
     rms = float(np.sqrt((sys.C @ X @ sys.C.T).item()))
-    # The quadrature resolves every resonance (loads.random_response); 1e-3 relative.
+    # The quadrature resolves every resonance (loads.response.random_response); 1e-3 relative.
     np.testing.assert_allclose(rr.rms_alpha_T, rms, rtol=1e-3)
 
 
@@ -311,7 +311,7 @@ def test_cli_flight_json_and_files(tmp_path, capsys, fm):
 def test_negative_hydraulic_damping_gives_a_limit_cycle_near_first_bending(vehicle):
     # The validation case's example (soft servo, engine resonance near the first bending
     # mode), with 5 modes and 4 s to keep it fast.
-    from loads.flight_response import limit_cycle
+    from loads.flight.response import limit_cycle
 
     act = Actuator(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
     m = flight_model(vehicle, control=ControlSystem(actuator=act, engine_damping=9e4),

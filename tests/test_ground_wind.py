@@ -9,11 +9,11 @@ from beams import element
 from beams.assembly import assemble_model
 from fem.errors import InputError
 from loads.cli import main
-from loads.ground_wind import analyse, ground_wind_loads
-from loads.random_response import modal_load
-from loads.spectra import StrouhalSpectrum
+from loads.analyses.ground_wind import analyse, ground_wind_loads
+from loads.response.random_response import modal_load
+from loads.environment.spectra import StrouhalSpectrum
 from loads.vehicle import default_vehicle
-from loads.wind import SEED_WIND_SPEED, WindProfile
+from loads.environment.wind import SEED_WIND_SPEED, WindProfile
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +147,7 @@ def test_random_response_refuses_unnormalized_modes(setup):
 
 @pytest.mark.parametrize("stations", [[0.0], [0.0, 5.0, 5.0], [-1.0, 10.0], [0.0, 31.0]])
 def test_wind_loading_bad_sample_stations_name_the_field(stations):
-    from loads.wind import WindProfile, wind_loading
+    from loads.environment.wind import WindProfile, wind_loading
 
     model = default_vehicle().configuration("launcher").model
     with pytest.raises(InputError, match="stations"):
@@ -155,7 +155,7 @@ def test_wind_loading_bad_sample_stations_name_the_field(stations):
 
 
 def test_wind_loading_at_given_stations_matches_the_default_sampling_on_its_nodes():
-    from loads.wind import WindProfile, wind_loading
+    from loads.environment.wind import WindProfile, wind_loading
 
     model = default_vehicle().configuration("launcher").model
     own = wind_loading(model, WindProfile(), 30.0, 3.0)

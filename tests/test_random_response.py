@@ -13,7 +13,7 @@ from loads.gust import (
     outer_diameter,
     response_of_modes,
 )
-from loads.random_response import (
+from loads.response.random_response import (
     InputPSD,
     frequency_grid,
     modal_covariance,
@@ -22,7 +22,7 @@ from loads.random_response import (
     response_psd,
     upcrossing_rate,
 )
-from loads.spectra import GustSpectrum, StrouhalSpectrum, white_noise
+from loads.environment.spectra import GustSpectrum, StrouhalSpectrum, white_noise
 from loads.vehicle import default_vehicle
 from validation.cases.ground_winds import (
     miles_error_single,

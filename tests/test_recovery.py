@@ -1,4 +1,4 @@
-"""Mode-displacement and mode-acceleration load recovery (loads.recovery)."""
+"""Mode-displacement and mode-acceleration load recovery (loads.response.recovery)."""
 
 import warnings
 
@@ -9,7 +9,7 @@ from beams import StickModel
 from beams.assembly import assemble_model
 from fem import CoarseStepWarning
 from fem.errors import InputError, ModelError
-from loads.recovery import direct, integrate, load_case, modal_system, recover
+from loads.response.recovery import direct, integrate, load_case, modal_system, recover
 from validation.reference.state_space import state_space_moments
 
 L, EI, KAG, RHOA = 10.0, 2.0e7, 5.0e8, 120.0  # a stocky free-free beam: shear matters
@@ -36,7 +36,7 @@ def test_complete_mode_acceleration_equals_full_state_space_solution():
     outputs. Both are exact for the sampled force, so they agree to round-off; 1e-8 of
     the peak allows for the conditioning of the 2n-state exponential. The outputs use
     the acceleration of the elastic and applied forces, ``M^-1 (F - K x)``: the modal
-    damping force belongs to no section (see loads.recovery)."""
+    damping force belongs to no section (see loads.response.recovery)."""
     model = beam(16)
     system = complete(model, [ENGINE])
     md = system.modes

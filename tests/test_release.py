@@ -1,5 +1,5 @@
 """Launch in a wind: modal expansion of the pre-release state and the free-free
-transient (loads.release)."""
+transient (loads.analyses.release)."""
 
 import warnings
 
@@ -11,8 +11,8 @@ from beams.assembly import assemble_model
 from beams.loading import checked
 from fem import CoarseStepWarning
 from fem.errors import InputError
-from loads.recovery import LoadCase, direct
-from loads.release import launch_release
+from loads.response.recovery import LoadCase, direct
+from loads.analyses.release import launch_release
 
 L, EI, KAG, RHOA = 10.0, 1.0e7, 1.0e12, 100.0
 W = 100.0  # N/m on the forward half: its inertia-relief moment is not zero
@@ -173,9 +173,9 @@ def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
     import json
 
     from loads.cli import main
-    from loads.release import launch_in_wind
+    from loads.analyses.release import launch_in_wind
     from loads.vehicle import default_vehicle
-    from loads.wind import WindProfile
+    from loads.environment.wind import WindProfile
 
     args = ["release", "--out", str(tmp_path), "-n", "6", "--constrained", "1",
             "--duration", "0.3", "--speed", "20"]
@@ -218,8 +218,8 @@ def test_cli_release_bad_option_is_a_clear_error(tmp_path, capsys):
 def test_ground_wind_swing_amplitude_is_three_sigma_of_the_lift_response():
     """The constrained-mode start of the default vehicle is its launcher mode at 3 times
     the rms modal coordinate of the ground-wind lift response (same wind)."""
-    from loads.ground_wind import ground_wind_loads
-    from loads.release import launch_in_wind
+    from loads.analyses.ground_wind import ground_wind_loads
+    from loads.analyses.release import launch_in_wind
     from loads.vehicle import default_vehicle
 
     v = default_vehicle()
@@ -240,8 +240,8 @@ def test_ground_wind_swing_amplitude_is_three_sigma_of_the_lift_response():
 def test_pre_release_state_is_the_ground_wind_steady_state():
     """Launch in a wind starts from the steady-drag state the ground-wind analysis
     reports for the same wind: the same static solution, to round-off."""
-    from loads.ground_wind import ground_wind_loads
-    from loads.release import launch_in_wind
+    from loads.analyses.ground_wind import ground_wind_loads
+    from loads.analyses.release import launch_in_wind
     from loads.vehicle import default_vehicle
 
     v = default_vehicle()

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from loads.report_html import ANALYSES, Analysis, run_report
+from loads.report.html import ANALYSES, Analysis, run_report
 from loads.vehicle import default_vehicle
 
 CHEAP = tuple(a for a in ANALYSES if a.key in ("modes_launcher", "release"))

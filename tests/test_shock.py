@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
 from fem.errors import InputError
-from loads import shock
+from loads.response import shock_spectra as shock
 from validation.cases.shock_spectra import half_sine_samples, ramp_reference
 
 RATE = 10_000.0

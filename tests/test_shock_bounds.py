@@ -9,8 +9,8 @@ import pytest
 
 from beams.assembly import assemble_model
 from fem.errors import InputError, ModelError
-from loads import shock
-from loads import shock_bounds as sb
+from loads.response import shock_spectra as shock
+from loads.response import shock_bounds as sb
 from loads.cli import main
 from loads.vehicle import default_vehicle
 from validation.cases.shock_spectra import newmark_comparison

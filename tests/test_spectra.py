@@ -6,7 +6,7 @@ from scipy.integrate import quad
 from scipy.special import gamma
 
 from fem.errors import InputError
-from loads.spectra import (
+from loads.environment.spectra import (
     KARMAN_A,
     GustSpectrum,
     StrouhalSpectrum,

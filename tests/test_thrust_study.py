@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from loads.cli import main
-from loads.longitudinal import longitudinal_model
-from loads.thrust_study import release_study
+from loads.vehicle.longitudinal import longitudinal_model
+from loads.analyses.thrust import release_study
 from loads.vehicle import default_vehicle
 
 pytestmark = pytest.mark.filterwarnings("ignore::fem.CoarseStepWarning")

@@ -5,13 +5,13 @@ import numpy as np
 import matplotlib; matplotlib.use("Agg")
 
 from loads.vehicle import default_vehicle
-from loads.report_modes import run_modes
-from loads.report_release import run_release
-from loads.report_ground_wind import run_ground_wind
-from loads.report_thrust import run_thrust
-from loads.report_shock import run_shock
-from loads.report_flight import run_flight
-from loads.case_analyses import ANALYSES
+from loads.report.modes import run_modes
+from loads.report.release import run_release
+from loads.report.ground_wind import run_ground_wind
+from loads.report.thrust import run_thrust
+from loads.report.shock import run_shock
+from loads.report.flight import run_flight
+from loads.campaign.cases import ANALYSES
 
 out = Path(tempfile.mkdtemp())
 v = default_vehicle()

@@ -6,16 +6,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from loads.actuator import Actuator, RateDamping
-from loads.flight import ControlSystem, flight_model
-from loads.flight_response import discrete_gust, gust_response, limit_cycle, random_gust_loads
-from loads.flight_stability import stability
+from loads.flight.actuator import Actuator, RateDamping
+from loads.flight.model import ControlSystem, flight_model
+from loads.flight.response import discrete_gust, gust_response, limit_cycle, random_gust_loads
+from loads.flight.stability import stability
 from loads.vehicle import default_vehicle
 from validation.report import FIGURES, Check, Section, markdown_table
 
 #: Limit-cycle example: a softer servo (engine resonance on the actuator near the first
 #: bending mode, as in the seed's case) whose linear design is stable, with the damping
-#: law of loads.actuator.RateDamping (threshold at half the gust's peak engine rate).
+#: law of loads.flight.actuator.RateDamping (threshold at half the gust's peak engine rate).
 LC_ACTUATOR = Actuator(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
 LC_DAMPING = 9.0e4
 LC_RECOVERY = 0.2
@@ -115,7 +115,7 @@ def _rms_convergence_check(vehicle, rnd) -> Check:
     fine = random_gust_loads(flight_model(vehicle, n_modes=20, stations=STATIONS))
     return Check("peak rms gust moment (Dryden), 10 modes / 20 modes",
                  float(rnd.rms_moment.max() / fine.rms_moment.max()), 1.0, 1e-2,
-                 "integrated up to the highest mode kept (loads.flight_response): the "
+                 "integrated up to the highest mode kept (loads.flight.response): the "
                  "answer must not depend on the truncation")
 
 

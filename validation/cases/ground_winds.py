@@ -11,17 +11,17 @@ import numpy as np
 from matplotlib.ticker import NullFormatter
 
 from fem.transient import solve_modal
-from loads.ground_wind import analyse, resultant_vs_speed
+from loads.analyses.ground_wind import analyse, resultant_vs_speed
 from loads.gust import FlightCondition, response_of_modes
-from loads.random_response import (
+from loads.response.random_response import (
     modal_covariance,
     response_psd,
     sample_history,
     transfer,
 )
-from loads.spectra import GustSpectrum, InputPSD, StrouhalSpectrum, white_noise
+from loads.environment.spectra import GustSpectrum, InputPSD, StrouhalSpectrum, white_noise
 from loads.vehicle import default_vehicle
-from loads.wind import SEED_WIND_SPEED, WindProfile
+from loads.environment.wind import SEED_WIND_SPEED, WindProfile
 from validation.report import Check, Section, markdown_table, save
 
 # A three-mode test system: modes 1 and 2 12% apart, so their cross terms matter at

@@ -11,8 +11,8 @@ import numpy as np
 
 from beams.assembly import assemble_model
 from fem import CoarseStepWarning
-from loads.release import launch_in_wind, launch_release
-from loads.report_release import plot_release
+from loads.analyses.release import launch_in_wind, launch_release
+from loads.report.release import plot_release
 from loads.vehicle import default_vehicle
 from validation.reference.state_space import state_space_moments
 from validation.report import FIGURES, Check, Section, markdown_table
@@ -118,7 +118,7 @@ after release, when the modes come into phase.
 
 (5) Constrained-mode starts (seed: release at the top of each wind-induced swing): each
 launcher bending mode at 3 times its rms modal coordinate under the vortex-shedding lift
-of the same wind (loads.ground_wind, fully correlated), released at rest in the lift
+of the same wind (loads.analyses.ground_wind, fully correlated), released at rest in the lift
 plane, where no steady load acts. For this vehicle they are small beside the drag start
 (last columns): the lift shedding frequency at 27 m/s on the 3 m body, about 2.4 Hz
 (S = 0.27 at Re = 5.5e6), lies between the rocking mode on the launcher (0.99 Hz) and the

@@ -7,7 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from fem import ElementTable, assemble, static_solve
-from loads.thrust_study import release_study
+from loads.analyses.thrust import release_study
 from loads.vehicle import default_vehicle
 from spring_mass import tanks
 from spring_mass.chain import Chain

@@ -9,7 +9,7 @@ import numpy as np
 
 from beams.assembly import assemble_model
 from fem import CoarseStepWarning
-from loads.recovery import integrate, load_case, modal_system, recover
+from loads.response.recovery import integrate, load_case, modal_system, recover
 from loads.vehicle import default_vehicle
 from validation.reference.state_space import state_space_moments
 from validation.report import FIGURES, Check, Section, markdown_table

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from loads import shock
-from loads import shock_bounds as sb
+from loads.response import shock_spectra as shock
+from loads.response import shock_bounds as sb
 from loads.vehicle import default_vehicle
 from validation.report import Check, Section, markdown_table, save
 
@@ -190,7 +190,7 @@ class NewmarkComparison:
 def newmark_comparison(rate: float = 10_000.0, duration: float = 0.6) -> NewmarkComparison:
     """The full launcher model ``M u'' + C u' + K u = -M r z''`` (``C``: the damping of
     the 12 kept modes) by :func:`fem.newmark`, section loads from the element end forces
-    ``k_e u + m_e (u'' + r z'')``, against :func:`loads.shock_bounds.exact_peaks`."""
+    ``k_e u + m_e (u'' + r z'')``, against :func:`loads.response.shock_bounds.exact_peaks`."""
     from beams.assembly import assemble_model
     from beams.axial import axial_state
     from beams.conventions import section_loads
@@ -315,7 +315,7 @@ step and ramp responses, evaluated on a 40-per-step grid and polished by
 `A sqrt((1 - sin th/th)^2 + ((1 - cos th)/th)^2)`, `th = w T`) and of the half-sine
 (undamped residual `2 Omega w |cos(w T/2)| / |w^2 - Omega^2|`, approached like h^2).
 
-**Ground-shock bounds** (`loads.shock_bounds`, seed 001 sec. 5.4): the default vehicle
+**Ground-shock bounds** (`loads.response.shock_bounds`, seed 001 sec. 5.4): the default vehicle
 on its launcher at lift-off, 12 modes ({n_slosh} slosh, {n_bend} bending; {mass_pct:.1f} % of
 the mass), zeta =
 0.02 in every mode, lateral ground acceleration. Participation factors Gamma_n =

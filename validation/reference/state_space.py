@@ -5,7 +5,7 @@ matrix exponential of the 2n-state system), with the element-end forces as outpu
 Independent of the eigen-solution except for the damping matrix, which is the modal
 damping of the given modes, ``C = M Phi diag(2 zeta w) Phi^T M`` (zero without modes).
 The outputs use ``a* = M^-1 (F - K x)`` in the element inertia term, as mode
-acceleration does (see :mod:`loads.recovery`).
+acceleration does (see :mod:`loads.response.recovery`).
 """
 
 from __future__ import annotations

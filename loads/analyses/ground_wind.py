@@ -1,0 +1,334 @@
+r"""Ground-wind loads of a vehicle erected on its launcher (seed 001 section 5.1).
+
+Three loads act in a steady wind of mean speed ``U(z)``:
+
+* the **steady drag** ``C_DS q(x) d(x)`` along the wind (eq. 45), a static load: solved
+  with ``StickModel.static`` on the launcher springs, gravity's beam-column effect
+  included;
+* the **oscillatory drag** ``q d C_D'(t)`` along the wind (eq. 31) and
+* the **oscillatory lift** ``q d C_L(t)`` across it (eqs. 28, 30), random, from the
+  turbulent vortex shedding; responses from :mod:`loads.response.random_response`.
+
+The stick model is axisymmetric, so its modes serve both planes. The peaks combine by
+eq. 46, ``M_R = sqrt((|M_DS| + k sigma_OD)^2 + (k sigma_OL)^2)``, with ``k = 3`` (the
+seed's 3-sigma) or the Davenport expected-peak factor of each response over an exposure
+time; the sum assumes the drag and lift peaks coincide in time (conservative, as the
+seed says).
+
+Modelling choices (each an argument)
+    * Strouhal scaling at one reference speed and diameter (the seed's "representative
+      diameter"): the largest diameter, and the mean speed at the nose height, where the
+      low modes' generalized forces come from (exact for the seed's uniform wind).
+    * Spatial correlation: the seed's eq. 34 ``f = F(x) T(t)`` is a fully correlated
+      load (the default, conservative for the first modes); ``correlation_diameters``
+      sets an exponential coherence ``exp(-|dx| / (n d))`` instead (measured span-wise
+      correlation lengths at high Re are a few diameters).
+    * Mode-displacement recovery of the section loads (eq. 44) from the modal element
+      forces; damping ``zeta`` on every mode (default 0.01, a lightly damped structure on
+      its launcher; slosh modes take the same unless an array is given).
+    * Not modelled: along-wind buffeting by the wind's own turbulence, aeroelastic
+      (motion-induced) forces and lock-in, the tip's 3-D flow (seed: conservative).
+
+Units: the vehicle's. Moments follow ``beams.conventions``; the table reports magnitudes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from beams.conventions import node_section
+from fem import checks
+from fem.errors import InputError
+from loads.environment.spectra import InputPSD, StrouhalSpectrum
+from loads.environment.wind import WindLoading, WindProfile, wind_loading
+from loads.frames import to_frame
+from loads.options import GroundWindOptions, ReleaseOptions, merged
+from loads.response.random_response import (
+    ModalLoad,
+    RandomResponse,
+    modal_load,
+    peak_factor,
+    random_response,
+    response_psd,
+)
+from loads.units import UnitSystem
+
+if TYPE_CHECKING:
+    from beams.modes import Modes
+    from beams.static import StaticResponse
+    from loads.vehicle import Configuration, Launcher, Vehicle
+
+
+@dataclass(frozen=True)
+class StationMoments:
+    """One row of the Fig. 17-like table (moments, magnitudes).
+
+    ``distance_from_base`` is measured up from the launcher station."""
+
+    station: float
+    distance_from_base: float
+    steady_drag: float
+    oscillatory_drag: float
+    oscillatory_lift: float
+    resultant: float
+
+
+@dataclass(frozen=True)
+class GroundWindLoads:
+    """Ground-wind bending moments along the vehicle on its launcher.
+
+    Attributes
+    ----------
+    label : configuration and wind description.
+    units : the vehicle's unit system.
+    wind : the steady wind loading (``pressure_width`` = ``q d``).
+    modes : the launcher modes used; zeta : (n,) their damping ratios.
+    reference_speed, reference_diameter : Strouhal scaling.
+    lift_psd, drag_psd : the coefficient PSDs (rad/s) at that scaling.
+    load : generalized-force matrix per unit coefficient PSD.
+    steady : static response to the steady drag.
+    drag, lift : random responses in the drag and lift planes (mean squares).
+    drag_factor, lift_factor : (n_elements, 2) peak factors applied (3 or Davenport).
+    element_x : (n_elements, 2) element-end stations.
+    resultant : (n_elements, 2) eq. 46 moment (magnitude).
+    base_station : launcher station.
+    bay_stations : (n_bays + 1,) the station table's stations, table default.
+    options : the options of :func:`ground_wind_loads` (None from :func:`analyse`).
+    """
+
+    label: str
+    units: UnitSystem
+    wind: WindLoading
+    modes: Modes
+    zeta: np.ndarray
+    reference_speed: float
+    reference_diameter: float
+    lift_psd: InputPSD
+    drag_psd: InputPSD
+    load: ModalLoad
+    steady: StaticResponse
+    drag: RandomResponse
+    lift: RandomResponse
+    drag_factor: np.ndarray
+    lift_factor: np.ndarray
+    element_x: np.ndarray
+    resultant: np.ndarray
+    base_station: float
+    bay_stations: np.ndarray
+    options: GroundWindOptions | None = None
+
+    @property
+    def steady_moment(self) -> np.ndarray:
+        """(n_elements, 2) steady-drag moment magnitude."""
+        return np.abs(self.steady.moment)
+
+    @property
+    def drag_peak(self) -> np.ndarray:
+        """(n_elements, 2) ``k sigma`` of the oscillatory drag moment."""
+        return self.drag_factor * self.drag.rms_moment
+
+    @property
+    def lift_peak(self) -> np.ndarray:
+        """(n_elements, 2) ``k sigma`` of the oscillatory lift moment."""
+        return self.lift_factor * self.lift.rms_moment
+
+    def table(self, stations: np.ndarray | None = None) -> list[StationMoments]:
+        """Rows at node ``stations`` (default: the bay stations, base first); the value is
+        the section just forward of the node (the aft end of the element ending there)."""
+        if stations is None:
+            stations = self.bay_stations[::-1]
+        rows = []
+        for s in np.asarray(stations, float):
+            e, end = node_section(self.element_x, float(s), "fwd", hint=" of the modes")
+            rows.append(StationMoments(
+                float(s), float(self.base_station - s), float(self.steady_moment[e, end]),
+                float(self.drag_peak[e, end]), float(self.lift_peak[e, end]),
+                float(self.resultant[e, end])))
+        return rows
+
+    def to_frame(self, stations: np.ndarray | None = None) -> Any:
+        """:meth:`table` as a pandas DataFrame."""
+        m = self.units.label("moment")
+        return to_frame(self.table(stations), {
+            "station": self.units.length, "distance_from_base": self.units.length,
+            "steady_drag": m, "oscillatory_drag": m, "oscillatory_lift": m, "resultant": m})
+
+    @property
+    def peak_description(self) -> str:
+        """``"3 sigma"`` or ``"Davenport expected peak"``."""
+        live = self.lift.moment > 0
+        k = np.unique(self.lift_factor[live])
+        return f"{k[0]:g} sigma" if k.size == 1 else "Davenport expected peak"
+
+    def base_moment_psd(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One-sided PSD (moment^2 per rad/s) of the base moment in the drag and lift
+        planes at ``omega`` (rad/s), full double sum."""
+        keep = np.arange(self.modes.n_rigid, self.modes.n)
+        R = self.modes.moment[-1, 1, keep][None, :]
+        G = self.load.matrix[np.ix_(keep, keep)]
+        w = self.modes.omega[keep]
+        d = response_psd(omega, w, self.zeta, G, self.drag_psd, R)[:, 0]
+        lift = response_psd(omega, w, self.zeta, G, self.lift_psd, R)[:, 0]
+        return d, lift
+
+
+def wind_profile(units: UnitSystem, options: GroundWindOptions | ReleaseOptions
+                 ) -> WindProfile:
+    """The mean wind of ``options``: the speed (default the seed's 60 mph) at the
+    reference height (default 10 m) of a power law, in ``units``."""
+    speed = units.seed_wind_speed if options.speed is None else options.speed
+    height = (units.anemometer_height if options.reference_height is None
+              else options.reference_height)
+    return WindProfile(speed=speed, reference_height=height, exponent=options.exponent)
+
+
+def air_density(units: UnitSystem, options: GroundWindOptions | ReleaseOptions) -> float:
+    """The options' air density, default ISA sea level in ``units``."""
+    return units.sea_level_density if options.air_density is None else options.air_density
+
+
+def launcher_of(vehicle: Vehicle) -> Launcher:
+    """The vehicle's launcher, or an error saying the analysis needs one."""
+    if vehicle.launcher is None:
+        raise InputError("launcher", None, "the vehicle has no [launcher] table: the "
+                         "ground analyses need the vehicle standing on one")
+    return vehicle.launcher
+
+
+def ground_wind_loads(vehicle: Vehicle, options: GroundWindOptions | None = None, *,
+                      lift: StrouhalSpectrum | None = None,
+                      drag: StrouhalSpectrum | None = None,
+                      **overrides: Any) -> GroundWindLoads:
+    """Steady and random ground-wind moments of ``vehicle`` on its launcher.
+
+    Parameters
+    ----------
+    vehicle : a vehicle with a launcher.
+    options : :class:`~loads.options.GroundWindOptions` (default: the vehicle's
+        ``[analysis.ground_wind]``, then the package defaults: the seed's uniform 60 mph,
+        C_DS 0.55, 3 sigma, zeta 0.01, 12 modes, full double sum); ``overrides`` replace
+        single options (``speed=20.0``).
+    lift, drag : coefficient spectra; default :meth:`StrouhalSpectrum.lift` / ``.drag``.
+    """
+    opts = merged(options or vehicle.options(GroundWindOptions), overrides)
+    launcher = launcher_of(vehicle)
+    cfg = vehicle.configuration("launcher")
+    modes = cfg.modes(opts.n_modes)
+    res = analyse(cfg, modes, launcher.x, launcher.height, wind_profile(vehicle.units, opts),
+                  vehicle.units, lift, drag, opts.drag_coefficient, opts.zeta, opts.method,
+                  opts.correlation_diameters, opts.sigma_factor, opts.exposure_time,
+                  air_density(vehicle.units, opts))
+    # the options identify the result only with the default spectra
+    return replace(res, options=opts if lift is None and drag is None else None)
+
+
+def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: float,
+            profile: WindProfile, units: UnitSystem, lift: StrouhalSpectrum | None = None,
+            drag: StrouhalSpectrum | None = None, drag_coefficient: float = 0.55,
+            zeta: float | np.ndarray = 0.01, method: str = "full",
+            correlation_diameters: float | None = None, sigma_factor: float = 3.0,
+            exposure_time: float | None = None,
+            air_density: float | None = None) -> GroundWindLoads:
+    """:func:`ground_wind_loads` on given launcher modes (reused across wind speeds);
+    ``air_density`` None: ISA sea level in ``units``."""
+    lift = StrouhalSpectrum.lift() if lift is None else lift
+    drag = StrouhalSpectrum.drag() if drag is None else drag
+    rho = units.sea_level_density if air_density is None else air_density
+    checks.positive("sigma_factor", sigma_factor)
+    if modes.n_rigid:
+        raise InputError("modes", modes.n_rigid, "need launcher (supported) modes")
+    z = np.broadcast_to(np.asarray(zeta, float), (modes.n,)).copy() if np.ndim(zeta) == 0 \
+        else np.asarray(zeta, float)
+    # sampled at the modes' nodes (the modes' mesh may carry the thrust station, a node
+    # the model's own mesh lacks): static solve and modal projection see one load
+    wind = wind_loading(cfg.model, profile, base_station, base_height, drag_coefficient,
+                        rho, stations=modes.x)
+    d_ref = float(np.max(np.asarray(cfg.model.diameter, float)))
+    u_ref = float(wind.speed[0])  # at the nose height
+    if not u_ref > 0:
+        raise InputError("wind speed at the nose", u_ref, "must be > 0")
+    corr = None if correlation_diameters is None else float(correlation_diameters) * d_ref
+    if corr is not None and not (np.isfinite(corr) and corr > 0):
+        raise InputError("correlation_diameters", correlation_diameters, "must be > 0")
+    load = modal_load(modes, cfg.model, wind.x, wind.pressure_width, corr, cfg.thrust_station)
+    steady = cfg.model.static(distributed=wind.distributed,
+                              axial_acceleration=cfg.axial_acceleration,
+                              thrust_station=cfg.thrust_station)
+    if steady.moment.shape != modes.moment.shape[:2]:
+        raise InputError("mesh", steady.moment.shape, "static and modal meshes differ")
+    lift_psd, drag_psd = lift.psd(u_ref, d_ref), drag.psd(u_ref, d_ref)
+    r_drag = random_response(modes, load, drag_psd, z, method)
+    r_lift = random_response(modes, load, lift_psd, z, method)
+    if exposure_time is None:
+        k_d = np.full(r_drag.moment.shape, float(sigma_factor))
+        k_l = np.full(r_lift.moment.shape, float(sigma_factor))
+    else:
+        k_d = _peak(r_drag, exposure_time)
+        k_l = _peak(r_lift, exposure_time)
+    res = np.hypot(np.abs(steady.moment) + k_d * r_drag.rms_moment, k_l * r_lift.rms_moment)
+    return GroundWindLoads(
+        label=f"{cfg.label}, {profile.describe(units.length)}, C_DS {drag_coefficient:g}, "
+              f"zeta "
+              f"{float(np.min(z)):g}{'' if np.ptp(z) == 0 else '+'}, {method}",
+        units=units, wind=wind, modes=modes, zeta=z, reference_speed=u_ref,
+        reference_diameter=d_ref,
+        lift_psd=lift_psd, drag_psd=drag_psd, load=load, steady=steady, drag=r_drag,
+        lift=r_lift, drag_factor=k_d, lift_factor=k_l, element_x=modes.element_x,
+        resultant=res, base_station=float(base_station),
+        bay_stations=np.asarray(cfg.model.stations, float))
+
+
+def _peak(r: RandomResponse, exposure_time: float) -> np.ndarray:
+    rate = r.moment_rate()
+    # sections carrying no moment (the free nose end) have no rate: factor 0 there
+    live = r.moment > 0
+    out = np.zeros(r.moment.shape)
+    out[live] = peak_factor(rate[live], exposure_time)
+    return out
+
+
+@dataclass(frozen=True)
+class SpeedSweep:
+    """Base moments (magnitudes) vs mean wind speed at the reference height."""
+
+    speed: np.ndarray
+    steady_drag: np.ndarray
+    oscillatory_drag: np.ndarray
+    oscillatory_lift: np.ndarray
+    resultant: np.ndarray
+
+
+def sweep_speeds(units: UnitSystem, options: GroundWindOptions) -> np.ndarray:
+    """The speeds of the sweep: ``sweep_points`` equal steps up to twice the wind speed."""
+    top = 2 * wind_profile(units, options).speed
+    n = options.sweep_points
+    return top * np.arange(1, n + 1) / n
+
+
+def resultant_vs_speed(vehicle: Vehicle, speeds: np.ndarray | None = None,
+                       options: GroundWindOptions | None = None,
+                       **overrides: Any) -> SpeedSweep:
+    """Base moments of :func:`ground_wind_loads` for each reference speed (the modes
+    solved once); default speeds :func:`sweep_speeds`, other options as there."""
+    opts = merged(options or vehicle.options(GroundWindOptions), overrides)
+    speeds = sweep_speeds(vehicle.units, opts) if speeds is None else np.asarray(speeds, float)
+    if speeds.ndim != 1 or speeds.size == 0 or np.any(~np.isfinite(speeds)) \
+            or np.any(speeds <= 0):
+        raise InputError("speeds", speeds, "need a 1-D array of speeds > 0")
+    launcher = launcher_of(vehicle)
+    cfg = vehicle.configuration("launcher")
+    modes = cfg.modes(opts.n_modes)
+    rows = []
+    for u in speeds:
+        prof = WindProfile(speed=float(u), reference_height=wind_profile(vehicle.units, opts)
+                           .reference_height, exponent=opts.exponent)
+        r = analyse(cfg, modes, launcher.x, launcher.height, prof, vehicle.units, None, None,
+                    opts.drag_coefficient, opts.zeta, opts.method, opts.correlation_diameters,
+                    opts.sigma_factor, opts.exposure_time, air_density(vehicle.units, opts))
+        rows.append([r.steady_moment[-1, 1], r.drag_peak[-1, 1], r.lift_peak[-1, 1],
+                     r.resultant[-1, 1]])
+    a = np.array(rows)
+    return SpeedSweep(speeds, a[:, 0], a[:, 1], a[:, 2], a[:, 3])

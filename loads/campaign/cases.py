@@ -1,0 +1,175 @@
+"""The analyses a campaign case can name: each runs one analysis of
+:mod:`loads.analyses` on the campaign's vehicle with the case's options and returns a
+:class:`CaseOutput`, station-wise outputs (enveloped over cases) and scalars.
+
+Station-wise outputs are sampled at the vehicle's bay stations (the station table),
+taking the section just aft of each node and the aft end at the last station, so that
+cases of one vehicle share their stations and can be enveloped.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from beams.conventions import node_section
+from loads.analyses.flight import flight_analysis
+from loads.analyses.ground_wind import ground_wind_loads
+from loads.analyses.modes import modes_analysis
+from loads.analyses.release import launch_in_wind
+from loads.analyses.shock import shock_analysis
+from loads.options import (
+    FlightOptions,
+    GroundWindOptions,
+    ModesOptions,
+    Options,
+    ReleaseOptions,
+    ShockOptions,
+)
+from loads.response.shock_bounds import METHODS
+from loads.vehicle import Vehicle
+
+
+@dataclass(frozen=True)
+class StationOutput:
+    """One station-wise output of a case: ``values`` at ``stations``; ``kind`` is the
+    quantity kind of its unit (:data:`loads.units.KINDS`)."""
+
+    name: str
+    kind: str
+    stations: tuple[float, ...]
+    values: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Scalar:
+    """One number of a case; ``kind`` as :class:`StationOutput` (None: dimensionless or
+    the unit is in the name, e.g. ``_deg``, ``_Hz``)."""
+
+    name: str
+    kind: str | None
+    value: float
+
+
+@dataclass(frozen=True)
+class CaseOutput:
+    """What a case produced."""
+
+    stations_outputs: tuple[StationOutput, ...] = ()
+    scalars: tuple[Scalar, ...] = ()
+
+    def output(self, name: str) -> StationOutput:
+        for o in self.stations_outputs:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+    def scalar(self, name: str) -> float:
+        for s in self.scalars:
+            if s.name == name:
+                return s.value
+        raise KeyError(name)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"stations_outputs": [vars(o) | {"stations": list(o.stations),
+                                                "values": list(o.values)}
+                                     for o in self.stations_outputs],
+                "scalars": [vars(s) for s in self.scalars]}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> CaseOutput:
+        return cls(tuple(StationOutput(o["name"], o["kind"], tuple(o["stations"]),
+                                       tuple(o["values"])) for o in d["stations_outputs"]),
+                   tuple(Scalar(s["name"], s["kind"], s["value"]) for s in d["scalars"]))
+
+
+def _at(element_x: np.ndarray, values: np.ndarray, stations: np.ndarray) -> np.ndarray:
+    """Values on the section just aft of each station's node (the aft end at the last)."""
+    return np.array([values[node_section(element_x, s)] for s in stations])
+
+
+def _station(name: str, kind: str, x: np.ndarray, values: np.ndarray) -> StationOutput:
+    return StationOutput(name, kind, tuple(float(v) for v in x),
+                         tuple(float(v) for v in values))
+
+
+def release_case(vehicle: Vehicle, options: Options) -> CaseOutput:
+    assert isinstance(options, ReleaseOptions)
+    st = launch_in_wind(vehicle, options)
+    x = st.system.model.stations
+    peak = np.max([_at(st.element_x, r.peak_moment[-1], x) for r in st.responses.values()],
+                  axis=0)
+    pre = _at(st.element_x, np.abs(st.starts[0].moment), x)
+    return CaseOutput(
+        (_station("release_peak_moment", "moment", x, peak),
+         _station("pre_release_moment", "moment", x, pre)),
+        (Scalar("total_drag", "force", st.wind.total_drag() if st.wind else 0.0),))
+
+
+def modes_case(vehicle: Vehicle, options: Options) -> CaseOutput:
+    assert isinstance(options, ModesOptions)
+    md = modes_analysis(vehicle, options).modes
+    return CaseOutput((), tuple(Scalar(f"f{i + 1}_Hz", None, float(f))
+                                for i, f in enumerate(md.frequency)))
+
+
+def ground_wind_case(vehicle: Vehicle, options: Options) -> CaseOutput:
+    assert isinstance(options, GroundWindOptions)
+    gw = ground_wind_loads(vehicle, options)
+    x = np.asarray(gw.bay_stations, float)
+    rows = gw.table(x)
+    outs = tuple(_station(name, "moment", x, np.array([getattr(r, f) for r in rows]))
+                 for f, name in (("resultant", "ground_wind_resultant_moment"),
+                                 ("steady_drag", "ground_wind_steady_moment"),
+                                 ("oscillatory_drag", "ground_wind_drag_peak_moment"),
+                                 ("oscillatory_lift", "ground_wind_lift_peak_moment")))
+    return CaseOutput(outs, (Scalar("base_resultant_moment", "moment",
+                                    max(r.resultant for r in rows)),))
+
+
+def shock_case(vehicle: Vehicle, options: Options) -> CaseOutput:
+    """Half-sine lateral ground shock on the launcher: the modal bounds of the moment."""
+    assert isinstance(options, ShockOptions)
+    r = shock_analysis(vehicle, options)
+    x = r.configuration.model.stations
+    ex = r.modes.element_x
+    outs = tuple(_station(f"shock_{m}_moment", "moment", x,
+                          _at(ex, r.bounds.moment.method(m), x))
+                 for m in METHODS if m != "nrl")
+    outs += (_station("shock_exact_moment", "moment", x, _at(ex, r.exact.moment, x)),)
+    return CaseOutput(outs, ())
+
+
+def gust_case(vehicle: Vehicle, options: Options) -> CaseOutput:
+    """Discrete gust through the closed loop in flight: peak total moment (mode
+    acceleration) at the bay stations of the flying stack."""
+    assert isinstance(options, FlightOptions)
+    res = flight_analysis(vehicle, options)
+    g = res.gust
+    x = vehicle.configuration("flight", res.model.condition.time).model.stations
+    peak = _at(g.element_x, np.abs(g.moment).max(axis=-1), x)
+    return CaseOutput(
+        (_station("gust_peak_moment", "moment", x, peak),),
+        (Scalar("peak_alpha_T_deg", None, float(np.degrees(np.abs(g.alpha_T).max()))),
+         Scalar("peak_engine_angle_deg", None, float(np.degrees(np.abs(g.delta).max())))))
+
+
+#: Analyses a case can name: ``f(vehicle, options) -> CaseOutput``, and the options class
+#: each takes (a case's parameters are fields of it).
+ANALYSES: dict[str, Callable[[Vehicle, Options], CaseOutput]] = {
+    "release": release_case,
+    "ground-wind": ground_wind_case,
+    "shock": shock_case,
+    "gust": gust_case,
+    "modes": modes_case,
+}
+OPTIONS: dict[str, type[Options]] = {
+    "release": ReleaseOptions,
+    "ground-wind": GroundWindOptions,
+    "shock": ShockOptions,
+    "gust": FlightOptions,
+    "modes": ModesOptions,
+}

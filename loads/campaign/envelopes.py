@@ -1,0 +1,79 @@
+"""Envelopes of station-wise outputs over the successful cases of a campaign."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from fem.errors import ModelError
+from loads.campaign.spec import Case
+from loads.campaign.store import Record
+
+
+@dataclass(frozen=True)
+class EnvelopeRow:
+    """One station of an envelope: the largest and smallest value and their cases."""
+
+    station: float
+    maximum: float
+    max_case: str
+    minimum: float
+    min_case: str
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Max and min of one station-wise output over the successful cases.
+
+    Attributes
+    ----------
+    output : the output's name; kind : its quantity kind (for the unit label).
+    stations : (n,) stations.
+    maximum, minimum : (n,) values; max_case, min_case : (n,) governing cases' names.
+    cases : names of the cases enveloped (the successful ones that have this output).
+    """
+
+    output: str
+    kind: str
+    stations: np.ndarray
+    maximum: np.ndarray
+    minimum: np.ndarray
+    max_case: tuple[str, ...]
+    min_case: tuple[str, ...]
+    cases: tuple[str, ...] = ()
+
+    def rows(self) -> list[EnvelopeRow]:
+        return [EnvelopeRow(float(x), float(a), ca, float(b), cb)
+                for x, a, ca, b, cb in zip(self.stations, self.maximum, self.max_case,
+                                           self.minimum, self.min_case)]
+
+
+def envelopes(entries: Iterable[tuple[Case, Record]]) -> dict[str, Envelope]:
+    """Envelope of every station-wise output over the ``ok`` records that have it; cases
+    are named by the campaign (``entries`` are ``(case, record)`` pairs, as
+    :meth:`CampaignResult.entries`)."""
+    by_output: dict[str, list[tuple[str, str, np.ndarray, np.ndarray]]] = {}
+    for case, rec in entries:
+        if not rec.ok:
+            continue
+        for o in rec.output.stations_outputs:
+            by_output.setdefault(o.name, []).append(
+                (case.name, o.kind, np.asarray(o.stations, float),
+                 np.asarray(o.values, float)))
+    env = {}
+    for name, items in by_output.items():
+        x0 = items[0][2]
+        for case_name, _, x, v in items:
+            if x.shape != x0.shape or not np.allclose(x, x0) or v.shape != x.shape:
+                raise ModelError(f"output '{name}' of case '{case_name}' is on other "
+                                 "stations than the first case's: envelope cases of one "
+                                 "vehicle")
+        vals = np.stack([v for *_, v in items])
+        names = [n for n, *_ in items]
+        i_max, i_min = vals.argmax(axis=0), vals.argmin(axis=0)
+        env[name] = Envelope(name, items[0][1], x0, vals.max(axis=0), vals.min(axis=0),
+                             tuple(names[i] for i in i_max), tuple(names[i] for i in i_min),
+                             tuple(names))
+    return env

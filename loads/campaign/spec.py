@@ -1,0 +1,180 @@
+"""Campaign specifications: cases, grids, and the campaign TOML file.
+
+A *case* names an analysis (:data:`loads.campaign.cases.ANALYSES`) and the options it
+changes (the fields of that analysis's options class, :mod:`loads.options`); a campaign is
+a vehicle and its cases. Every case's options are checked when the campaign is built, so
+a misspelt or out-of-range parameter stops the campaign before anything runs.
+
+Campaign files (TOML)::
+
+    [campaign]
+    name = "pad winds"
+    vehicle = "default"            # or a vehicle TOML path, relative to this file
+
+    [[grid]]                       # every combination of the list-valued parameters
+    analysis = "release"
+    name = "release {speed} m/s zeta {zeta}"
+    speed = [15.0, 26.8224]
+    zeta = [0.0, 0.02]
+
+    [[case]]                       # one named case
+    name = "modes on the pad"
+    analysis = "modes"
+    config = "launcher"
+
+A ``[campaign]`` table may also sit in a vehicle TOML itself (``vehicle`` then defaults
+to that file).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from fem.errors import InputError
+from loads.campaign.cases import ANALYSES, OPTIONS
+from loads.options import Options, did_you_mean, merged
+from loads.vehicle import Vehicle, default_vehicle, load_vehicle
+
+
+@dataclass(frozen=True)
+class Case:
+    """One load case: ``analysis`` (a key of :data:`loads.campaign.cases.ANALYSES`) with
+    the options ``params`` changes (sorted ``(name, value)`` pairs)."""
+
+    name: str
+    analysis: str
+    params: tuple[tuple[str, Any], ...] = ()
+
+    @property
+    def parameters(self) -> dict[str, Any]:
+        return dict(self.params)
+
+    def options(self, vehicle: Vehicle) -> Options:
+        """The case's options on ``vehicle``: its file settings, then the parameters."""
+        cls = OPTIONS[self.analysis]
+        try:
+            return merged(vehicle.options(cls), self.parameters)
+        except InputError as err:
+            raise InputError(f"case '{self.name}' {err.field}", err.value,
+                             err.expected) from None
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A named set of cases on one vehicle (default: the embedded default vehicle).
+
+    The analyses and every case's options are checked on construction; names must be
+    unique (they label tables and envelopes).
+    """
+
+    name: str
+    cases: tuple[Case, ...]
+    vehicle: Vehicle = field(default_factory=default_vehicle)
+
+    def __post_init__(self) -> None:
+        names = [c.name for c in self.cases]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise InputError("case names", dup, "must be unique in a campaign")
+        for c in self.cases:
+            if c.analysis not in ANALYSES:
+                raise InputError(f"case '{c.name}' analysis", c.analysis,
+                                 "unknown" + did_you_mean(c.analysis, ANALYSES))
+            c.options(self.vehicle)
+
+    def with_vehicle(self, vehicle: Vehicle) -> Campaign:
+        return Campaign(self.name, self.cases, vehicle)
+
+
+def make_case(name: str, analysis: str, **params: Any) -> Case:
+    """A :class:`Case` with parameters given as keywords (JSON-able values)."""
+    for k, v in params.items():
+        try:
+            json.dumps(v)
+        except TypeError:
+            raise InputError(f"case '{name}' parameter {k}", v, "must be JSON-able") from None
+    return Case(name, analysis, tuple(sorted(params.items())))
+
+
+def grid(analysis: str, name: str, **params: Any) -> list[Case]:
+    """Every combination of the list-valued ``params`` (others fixed); ``name`` is a
+    format string of the parameters, e.g. ``"release {speed} m/s"``."""
+    lists = {k: v for k, v in params.items() if isinstance(v, list)}
+    fixed = {k: v for k, v in params.items() if not isinstance(v, list)}
+    out = []
+    for combo in itertools.product(*lists.values()):
+        p = fixed | dict(zip(lists, combo))
+        try:
+            label = name.format(**p)
+        except KeyError as err:
+            raise InputError("grid name", name, f"names an unknown parameter {err}") from None
+        out.append(make_case(label, analysis, **p))
+    return out
+
+
+def default_campaign_path() -> Path:
+    """The embedded default campaign (``loads/campaign/data``)."""
+    return Path(str(resources.files("loads.campaign") / "data" / "default_campaign.toml"))
+
+
+def load_campaign(path: str | Path, vehicle: Vehicle | None = None) -> Campaign:
+    """Read a campaign TOML (or the ``[campaign]`` table of a vehicle TOML); ``vehicle``
+    replaces the one the file names (the CLI's ``--vehicle``)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("campaign file", str(path), "does not exist")
+    try:
+        doc = tomllib.loads(path.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise InputError("campaign file", str(path), f"is not valid TOML: {err}") from None
+    head = doc.get("campaign")
+    if not isinstance(head, dict):
+        raise InputError(f"{path.name} [campaign]", None, "table is missing")
+    unknown = set(head) - {"name", "vehicle"}
+    if unknown:
+        key = sorted(unknown)[0]
+        raise InputError(f"{path.name} [campaign] {key}", head[key],
+                         "unknown key" + did_you_mean(key, ("name", "vehicle")))
+    if vehicle is None:
+        vehicle = _vehicle_of(path, doc, head)
+    cases: list[Case] = []
+    for i, g in enumerate(doc.get("grid", [])):
+        g = dict(g)
+        analysis = _analysis(path, f"[[grid]] #{i + 1}", g.pop("analysis", None))
+        name = g.pop("name", f"{analysis} " + " ".join(f"{k}={{{k}}}" for k in g))
+        cases += grid(analysis, str(name), **g)
+    for i, c in enumerate(doc.get("case", [])):
+        c = dict(c)
+        analysis = _analysis(path, f"[[case]] #{i + 1}", c.pop("analysis", None))
+        name = c.pop("name", f"case {i + 1}")
+        cases.append(make_case(str(name), analysis, **c))
+    if not cases:
+        raise InputError(f"{path.name} [[case]]/[[grid]]", None, "declares no case")
+    try:
+        return Campaign(str(head.get("name", path.stem)), tuple(cases), vehicle)
+    except InputError as err:
+        raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
+
+
+def _analysis(path: Path, where: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise InputError(f"{path.name} {where} analysis", value, "is required (text)")
+    return value
+
+
+def _vehicle_of(path: Path, doc: dict, head: dict) -> Vehicle:
+    field_ = head.get("vehicle", "self" if "vehicle" in doc else "default")
+    if field_ == "default":
+        return default_vehicle()
+    if field_ == "self":
+        return load_vehicle(path)
+    target = path.parent / str(field_)
+    if not target.is_file():
+        raise InputError(f"{path.name} [campaign] vehicle", field_, "does not exist")
+    return load_vehicle(target)

@@ -1,0 +1,123 @@
+"""The campaign store: one JSON record per case, named by a hash of exactly what the
+case computes (analysis, parameters, vehicle content, package version), written
+atomically (temporary file, then ``os.replace``) so that a reader sees the old file or
+the whole new one and an interrupted campaign resumes where it stopped. A file that does
+not parse, whose checksum does not match its content, or whose analysis and parameters
+are not the case's, is treated as absent and recomputed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from dataclasses import dataclass
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+from typing import Any
+
+from loads.campaign.cases import CaseOutput
+from loads.campaign.spec import Case
+from loads.vehicle import Vehicle
+
+#: Bump when the stored record layout changes (old records are then recomputed).
+STORE_FORMAT = 2
+
+
+def package_version() -> str:
+    """The installed package version ("source" when run from a source tree)."""
+    try:
+        return version("missile-dynamics")
+    except PackageNotFoundError:
+        return "source"
+
+
+@dataclass(frozen=True)
+class Record:
+    """The stored result of one case.
+
+    Attributes
+    ----------
+    key : store key (:func:`case_key`); name : the case's label when it was computed.
+    analysis, params : what was computed; vehicle : digest of the vehicle's inputs.
+    status : ``"ok"`` or ``"error"``; error : the error's one line.
+    output : the outputs (empty for an error); elapsed_s : compute time.
+    """
+
+    key: str
+    name: str
+    analysis: str
+    params: dict[str, Any]
+    vehicle: str
+    status: str
+    error: str
+    output: CaseOutput
+    elapsed_s: float
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"key": self.key, "name": self.name, "analysis": self.analysis,
+                "params": self.params, "vehicle": self.vehicle, "status": self.status,
+                "error": self.error, "output": self.output.as_dict(),
+                "elapsed_s": self.elapsed_s, "format": STORE_FORMAT}
+
+
+def case_key(case: Case, vehicle: Vehicle, version: str | None = None) -> str:
+    """Store key: hash of the analysis, parameters, vehicle content and package version
+    (the case's name is a label and does not enter)."""
+    blob = json.dumps({"analysis": case.analysis, "params": case.parameters,
+                       "vehicle": vehicle.digest(),
+                       "version": package_version() if version is None else version,
+                       "format": STORE_FORMAT}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()[:24]
+
+
+def _checksum(body: dict[str, Any]) -> str:
+    body = {k: v for k, v in body.items() if k != "checksum"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+
+
+def write_record(store: Path, record: Record) -> Path:
+    """Write one record atomically."""
+    store.mkdir(parents=True, exist_ok=True)
+    body = record.as_dict()
+    body["checksum"] = _checksum(body)
+    fd, tmp = tempfile.mkstemp(dir=store, prefix=f".{record.key}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(body, fh)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, store / f"{record.key}.json")
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return store / f"{record.key}.json"
+
+
+def read_record(store: Path, key: str, case: Case | None = None) -> Record | None:
+    """The stored record of ``key``, or None if absent, unreadable, corrupted, or (with
+    ``case``) not a record of that case's analysis and parameters."""
+    path = store / f"{key}.json"
+    try:
+        body = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(body, dict) or body.get("key") != key \
+            or body.get("format") != STORE_FORMAT or body.get("checksum") != _checksum(body) \
+            or body.get("status") not in ("ok", "error"):
+        return None
+    if case is not None and (body.get("analysis") != case.analysis
+                             or body.get("params") != case.parameters):
+        return None
+    try:
+        output = CaseOutput.from_dict(body["output"])
+        return Record(key, str(body["name"]), body["analysis"], dict(body["params"]),
+                      str(body["vehicle"]), body["status"], str(body["error"]), output,
+                      float(body["elapsed_s"]))
+    except (KeyError, TypeError, ValueError):
+        return None

@@ -1,0 +1,475 @@
+r"""Coupled in-flight lateral dynamics: rigid body, bending-sloshing modes, swiveling
+engine, autopilot and hydraulic actuator (seed 001 sec. 3, eqs 9-23, Fig. 10).
+
+Coordinates and modes
+---------------------
+The bending-sloshing modes are the free-free modes of the stick model *with the engine
+clamped* (``delta = 0``: the engines are the point mass at their CG on the beam), solved
+**without the axial load** (``axial_acceleration=0``): symmetric, mass-normalized, with
+two exact rigid-body modes, so that the mode-acceleration recovery of
+:mod:`loads.response.recovery` applies. The axial load changes the free-free frequencies by about
+1 % (seed Fig. 4; this vehicle: see ``validation/cases/flight_dynamics.py``); the thrust's
+lateral components are kept explicitly, as the seed does in eqs 14, 17 and 19.
+
+Generalized coordinates ``z = [y, theta, q_1..q_N, delta]``: lateral drift ``y`` of the
+CG (inertial, normal to the nominal path), rigid pitch ``theta`` about the CG (project
+convention: ``u = y + theta (x - x_cg)``, ``theta`` counterclockwise from +x toward +y,
+``x`` aft), the elastic modal coordinates and the engine angle ``delta`` relative to the
+airframe at the gimbal (positive like ``theta``). The engines swivel about the gimbal
+``x_g``; their CG is ``l = x_e - x_g`` aft of it. Their extra motion ``l delta'``,
+``delta'`` adds to the kinetic energy the cross terms that give the mass matrix
+
+.. math::
+
+   \mathbf M = \begin{bmatrix} M & 0 & 0 & m_e l \\ 0 & I_c & 0 & c_\theta \\
+   0 & 0 & \mathbf I & c_n \\ m_e l & c_\theta & c_n & I_e \end{bmatrix},\quad
+   c_\theta = J_e + m_e l (x_e - x_{cg}),\ c_n = m_e l \phi_n(x_e) + J_e \psi_n(x_e).
+
+These are the seed's engine-inertia couplings: its moving axes ``C_0 = -K_0 delta``,
+``C_1 = K_1 delta`` (eq 11) are the rigid-body motions that cancel the first two
+columns, ``K_0 = m_e l / M``, ``K_1 = c_theta / I_c`` (reported, signs of this
+convention), and ``c_n`` is the nozzle integral of eq 23. The seed's ``K_2n`` (eq 13),
+the angular momentum of a mode computed with the thrust, is zero here: modes without
+the axial load are orthogonal to rigid pitch.
+
+Forces (linear, small angles)
+-----------------------------
+* Aerodynamics (eqs 14, 15, 17, 19): running normal force ``w(x) alpha_T`` with the
+  slender-body ``w = 2 q dS/dx`` of
+  :func:`loads.environment.aerodynamics.normal_force_slope`, and the
+  total angle of attack (positive when the air moves toward +y relative to the body,
+  which then feels a +y normal force)
+
+  .. math:: \alpha_T = \alpha_g - \theta - \dot y / V_0 + \sum_{slosh} a_n q_n,
+            \qquad a_n = -\int w \psi_n dx / \int w dx,
+
+  ``alpha_g = V_w / V_0`` the gust; ``a_n`` the aero-weighted airframe rotation of a
+  slosh mode (the seed's ``a_n``; bending modes' local angles of attack are left out,
+  as in the seed).
+* Thrust ``T`` (all engines; ``T_c`` of them swivel): lateral force at the gimbal
+  ``F_g = -T_c delta - T psi_el(x_g)`` relative to the airframe axis (eq 19's engine
+  force), and the drift term ``-T theta`` of the tilted thrust in the translation
+  equation (eq 17; gravity is along a vertical nominal path and drops out), and the
+  moment ``T u_e`` of the thrust acting at the laterally deflected gimbal, ``u_e = sum
+  phi_n(x_g) q_n``, in the pitch equation (eq 14's ``-(T_c + T_s) u_e`` in this sign
+  convention; the distributed axial inertia forces add no net moment, since elastic
+  modes keep the CG). Its local share, with the axial inertia forces' couples, is the
+  P-delta moment of the axial load on the bent airframe: like the axial load in the
+  modes it is left out of the recovered bending moments (order ``T u_e``, at most
+  2.4 kN m in the default gust, 3 % of the peak moment).
+* Engine (eq 23): ``K_a (delta_a - delta) - B_e delta' - K_e delta - m_e l a_x (delta +
+  psi_el(x_g))`` (the last is the pendulum torque of the axial acceleration; dropped
+  with ``equation="eq22"``, whose engine row also drops the inertial coupling).
+
+Sensing and control (eqs 20-21): gyros at ``x_gyro`` see ``theta_FB = theta + sum
+psi_n(x_gyro) q_n`` and its rate. The command is
+
+.. math::  \delta_c = G_c(s) \left[K_\theta (\theta_{FB} - \theta_c)
+           + K_R \dot\theta_{FB}\right]
+
+(the seed's eq 21 with ``delta`` of this sign convention: a positive engine angle
+pushes the tail toward -y and turns the vehicle clockwise, ``theta`` decreasing, the
+nose toward +y).
+
+Example
+-------
+>>> from loads.vehicle import default_vehicle
+>>> from loads.flight.stability import stability
+>>> model = flight_model(default_vehicle())        # its first flight condition, its autopilot
+>>> round(model.mu_alpha, 3), stability(model).stable
+(1.198, True)
+
+Units: the vehicle's (consistent; angles in rad); moments in the convention of
+:mod:`beams.conventions`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import control as ct
+import numpy as np
+from scipy.integrate import trapezoid  # numpy < 2 has no np.trapezoid
+
+from beams.model import StickModel, check_station
+from fem import checks
+from fem.errors import InputError, ModelError
+from loads.environment.aerodynamics import normal_force_slope
+from loads.environment.flight_condition import FlightCondition
+from loads.flight.actuator import EngineSwivel
+from loads.options import FlightOptions
+from loads.response.recovery import ModalSystem, modal_system
+from loads.vehicle.control import Actuator, ControlSystem
+
+if TYPE_CHECKING:
+    from loads.vehicle import Vehicle
+
+#: Modal damping ratios in flight by default (the one place: :class:`FlightOptions`):
+#: bending (seed: 0.5-1 % of critical) and slosh (ring-baffled tanks, about 1 %).
+BENDING_ZETA = FlightOptions().bending_zeta
+SLOSH_ZETA = FlightOptions().slosh_zeta
+
+
+@dataclass(frozen=True)
+class FlightModel:
+    """The coupled linear model at one flight condition (every number documented).
+
+    Attributes
+    ----------
+    label : e.g. ``"flight t=60 s"``; condition, control : the inputs.
+    mass, inertia, cg : total mass, pitch inertia about the CG, CG station.
+    thrust : ``T``; axial_acceleration ``a_x = T / M``.
+    gimbal, engine_x : stations of the gimbal and of the engine CG.
+    engine : the swivel data (mass and inertia from the vehicle's point mass).
+    normal_force : ``N_alpha = int w dx`` (force/rad); center_of_pressure.
+    mu_alpha : ``N_alpha (x_cg - x_cp) / I_c`` (1/s^2), > 0 statically unstable.
+    mu_c : ``T_c (x_g - x_cg) / I_c`` (1/s^2), control moment per rad of engine.
+    K0, K1 : seed eq 11 moving-axes factors (see the module docstring).
+    system : modes and pseudostatic loads of the four load patterns (aero per unit
+        ``alpha_T``; unit force at the gimbal; unit force and unit couple at the engine
+        CG) for mode-acceleration recovery.
+    omega, zeta, kind : elastic modes (rad/s), damping ratios, ``"slosh"``/``"bending"``.
+    aero_force : (N,) ``int w phi_n dx`` per unit ``alpha_T``; aero_moment ``int w (x -
+        x_cg) dx``; a_n : (N,) slosh angle of attack per unit ``q_n`` (0 for bending).
+    phi_g, psi_g, phi_e, psi_e, psi_gyro : (N,) mode deflection / rotation at the gimbal,
+        the engine CG and the gyro.
+    mass_matrix, stiffness, damping : second-order matrices in ``z``.
+    gust_input, delta_a_input, torque_input : force vectors per unit ``alpha_g``,
+        ``delta_a`` and engine disturbance torque.
+    A, B : first-order plant, states ``[theta, q, delta, y', theta', q', delta',
+        delta_a, (w)]``, inputs ``[delta_c, alpha_g, tau_e]``; state_names.
+    """
+
+    label: str
+    condition: FlightCondition
+    control: ControlSystem
+    mass: float
+    inertia: float
+    cg: float
+    thrust: float
+    axial_acceleration: float
+    gimbal: float
+    engine_x: float
+    engine: EngineSwivel
+    normal_force: float
+    center_of_pressure: float
+    mu_alpha: float
+    mu_c: float
+    K0: float
+    K1: float
+    system: ModalSystem
+    omega: np.ndarray
+    zeta: np.ndarray
+    kind: tuple[str, ...]
+    aero_force: np.ndarray
+    aero_moment: float
+    a_n: np.ndarray
+    phi_g: np.ndarray
+    psi_g: np.ndarray
+    phi_e: np.ndarray
+    psi_e: np.ndarray
+    psi_gyro: np.ndarray
+    mass_matrix: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    gust_input: np.ndarray
+    delta_a_input: np.ndarray
+    torque_input: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    state_names: tuple[str, ...]
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.omega.size)
+
+    @property
+    def n_plant(self) -> int:
+        return int(self.A.shape[0])
+
+    def index(self, name: str) -> int:
+        """Position of a plant state by name (``"theta"``, ``"q1'"``, ``"delta"``...)."""
+        try:
+            return self.state_names.index(name)
+        except ValueError:
+            raise InputError("state", name, f"must be one of {self.state_names}") from None
+
+    def plant(self) -> ct.StateSpace:
+        """Open-loop plant (python-control), inputs ``delta_c, alpha_g, tau_e``; outputs
+        the states, their derivatives, ``theta_FB``, ``theta_FB'`` and ``alpha_T``."""
+        n = self.n_plant
+        C = np.vstack([np.eye(n), self.A, self.feedback_rows(), self.alpha_row()[None]])
+        D = np.vstack([np.zeros((n, 3)), self.B, np.zeros((3, 3))])
+        D[-1, 1] = 1.0  # alpha_T contains alpha_g directly
+        outs = ([s for s in self.state_names] + [s + "_dot" for s in self.state_names]
+                + ["theta_fb", "theta_fb_rate", "alpha_T"])
+        return ct.ss(self.A, self.B, C, D, inputs=["delta_c", "alpha_g", "tau_e"],
+                     outputs=outs, states=list(self.state_names), name="vehicle")
+
+    def feedback_rows(self) -> np.ndarray:
+        """(2, n) output rows of ``theta_FB`` and ``theta_FB'`` (eq 20)."""
+        N = self.n_modes
+        rows = np.zeros((2, self.n_plant))
+        rows[0, 0], rows[0, 1:1 + N] = 1.0, self.psi_gyro
+        off = N + 2
+        rows[1, off + 1], rows[1, off + 2:off + 2 + N] = 1.0, self.psi_gyro
+        return rows
+
+    def alpha_row(self) -> np.ndarray:
+        """(n,) output row of ``alpha_T - alpha_g`` (eq 15)."""
+        N = self.n_modes
+        r = np.zeros(self.n_plant)
+        r[0], r[1:1 + N] = -1.0, self.a_n
+        r[N + 2] = -1.0 / self.condition.velocity
+        return r
+
+    def controller(self) -> ct.StateSpace:
+        """``delta_c = G_c [K_theta (theta_FB - theta_c) + K_R theta_FB']`` as a
+        python-control system, inputs ``theta_fb, theta_fb_rate, theta_c``."""
+        c = self.control
+        G = ct.ss(ct.tf(*[list(v) for v in c.compensation]))
+        gains = np.array([[c.attitude_gain, c.rate_gain, -c.attitude_gain]])
+        law = ct.ss(np.zeros((0, 0)), np.zeros((0, 3)), np.zeros((1, 0)), gains)
+        sys = ct.series(law, G)
+        return ct.ss(sys.A, sys.B, sys.C, sys.D, inputs=["theta_fb", "theta_fb_rate",
+                                                         "theta_c"],
+                     outputs=["delta_c"], name="autopilot")
+
+    def closed_loop(self) -> ct.StateSpace:
+        """Closed loop (python-control interconnection), inputs ``alpha_g, theta_c,
+        tau_e``; outputs those of :meth:`plant` plus ``delta_c``."""
+        P, K = self.plant(), self.controller()
+        outs = list(P.output_labels) + ["delta_c"]
+        return ct.interconnect([P, K], inplist=["alpha_g", "theta_c", "tau_e"],
+                               outlist=outs, inputs=["alpha_g", "theta_c", "tau_e"],
+                               outputs=outs, name="closed loop")
+
+    def loop_transfer(self) -> ct.StateSpace:
+        """Loop broken at the actuator command: ``L = -delta_c / delta_c_injected``
+        (negative-feedback convention: the loop is stable with margins of ``L``)."""
+        P = self.plant()
+        Pfb = ct.ss(P.A, P.B[:, :1], self.feedback_rows(), np.zeros((2, 1)))
+        K = self.controller()
+        Kfb = ct.ss(K.A, K.B[:, :2], K.C, K.D[:, :2])
+        return -ct.series(Pfb, Kfb)
+
+
+def engine_of(model: StickModel, gimbal: float, aft: float) -> tuple[float, float, float]:
+    """``(x_e, m_e, J_e)`` of the heaviest point mass aft of the gimbal (the engines)."""
+    cands = [m for m in model.masses if gimbal < m.x <= aft]
+    if not cands:
+        raise InputError("gimbal", gimbal, "no point mass (the engines) lies aft of the "
+                         "gimbal on the flying stack")
+    m = max(cands, key=lambda p: p.mass)
+    return float(m.x), float(m.mass), float(m.inertia)
+
+
+def flight_model(vehicle: Vehicle, condition: FlightCondition | None = None,
+                 control: ControlSystem | None = None, n_modes: int = 10,
+                 bending_zeta: float = BENDING_ZETA, slosh_zeta: float = SLOSH_ZETA,
+                 stations=()) -> FlightModel:
+    """Build the coupled model of ``vehicle`` at ``condition`` (default: the vehicle's
+    first ``[[flight_condition]]``) with ``control`` (default: the vehicle's
+    ``[control]``).
+
+    ``n_modes`` counts the elastic bending-sloshing modes; ``stations`` are extra mesh
+    nodes for moment recovery.
+    """
+    condition = vehicle.flight_condition() if condition is None else condition
+    if control is None:
+        if vehicle.control is None:
+            raise InputError("control", None, "the vehicle has no [control] table "
+                             "(autopilot and actuator of the closed-loop flight model)")
+        control = vehicle.control
+    cfg = vehicle.configuration("flight", condition.time)
+    stage = vehicle.stage_at(condition.time)
+    return build(cfg.model, stage.thrust, cfg.thrust_station, condition, control,
+                 n_modes, bending_zeta, slosh_zeta, stations, cfg.label)
+
+
+def aero_patterns(model: StickModel, q: float) -> tuple[list[dict], np.ndarray, np.ndarray]:
+    """The slender-body running load per unit angle of attack as constant-per-segment
+    load patterns: ``(patterns, edges (k, 2), values (k,))``."""
+    st = np.asarray(model.stations, float)
+    xs = np.concatenate([[st[0]], 0.5 * (st[:-1] + st[1:])])
+    mids = 0.5 * (xs[:-1] + xs[1:])
+    vals = normal_force_slope(model, mids, q)
+    keep = np.flatnonzero(np.abs(vals) > 0)
+    edges = np.column_stack([xs[:-1], xs[1:]])[keep]
+    pats = [dict(distributed=(np.array(e), np.array([v, v]))) for e, v in
+            zip(edges, vals[keep])]
+    return pats, edges, vals[keep]
+
+
+def build(model: StickModel, thrust: float, gimbal: float, condition: FlightCondition,
+          control: ControlSystem, n_modes: int = 10, bending_zeta: float = BENDING_ZETA,
+          slosh_zeta: float = SLOSH_ZETA, stations=(), label: str = "") -> FlightModel:
+    """:func:`flight_model` on a given free-free stick model (engines a point mass aft
+    of ``gimbal``), total ``thrust``."""
+    checks.integer("n_modes", n_modes, minimum=1)
+    checks.ratio("bending_zeta", bending_zeta)
+    checks.ratio("slosh_zeta", slosh_zeta)
+    checks.positive("thrust", thrust)
+    check_station(model, "gyro_station", control.gyro_station)
+    check_station(model, "gimbal", gimbal)
+    x_e, m_e, J_e = engine_of(model, gimbal, model.stations[-1])
+    engine = EngineSwivel(m_e, x_e - gimbal, J_e, control.engine_damping,
+                          control.engine_spring, control.swivel_equation)
+    if model.diameter is None:
+        raise InputError("aerodynamic data", None, "the stick model has no diameters: the "
+                         "running normal force w(x) = 2 q dS/dx needs them")
+    q = condition.dynamic_pressure
+    pats, edges, vals = aero_patterns(model, q)
+    if not pats:
+        raise InputError("aerodynamic data", "no running normal force",
+                         "the vehicle's diameters give w(x) = 0 everywhere")
+    patterns = pats + [dict(forces=((gimbal, 1.0),)), dict(forces=((x_e, 1.0),)),
+                       dict(moments=((x_e, 1.0),))]
+    extra = (gimbal, x_e, control.gyro_station) + tuple(stations)
+    system = modal_system(model, n_modes + 2, patterns, stations=extra)
+    md = system.modes
+    if md.n_rigid != 2:
+        raise ModelError(f"the flight model must be free-free (found {md.n_rigid} "
+                         "rigid-body modes)")
+    props = model.mass_properties()
+    M, I, cg = props.mass, props.pitch_inertia, props.cg
+    k = len(pats)
+    # Combine the per-segment aero patterns into one column (all carry alpha_T).
+    system = _merge_aero(system, k)
+    el = system.elastic
+    N_alpha = float(np.sum(vals * (edges[:, 1] - edges[:, 0])))
+    if not N_alpha > 0:
+        raise ModelError(f"the running normal force sums to {N_alpha:g} N/rad: the "
+                         "uniform-angle-of-attack model needs a positive total")
+    M_alpha = float(np.sum(vals * 0.5 * ((edges[:, 1] - cg) ** 2 - (edges[:, 0] - cg) ** 2)))
+    x_cp = cg + M_alpha / N_alpha
+    node = {s: int(np.argmin(np.abs(md.x - s))) for s in (gimbal, x_e, control.gyro_station)}
+    phi = md.deflection[:, el]
+    psi = md.rotation[:, el]
+    omega = md.omega[el]
+    kind = md.kind[el]
+    zeta = np.array([slosh_zeta if kd == "slosh" else bending_zeta for kd in kind])
+    a_n = np.array([-_segment_mean(md.x, psi[:, i], edges, vals) / N_alpha
+                    if kd == "slosh" else 0.0 for i, kd in enumerate(kind)])
+    W = system.modal_force[el]  # (N, 4): aero, gimbal force, engine force, engine couple
+    T, Tc = float(thrust), float(thrust) * control.swivel_fraction
+    a_x = T / M
+    ell = engine.offset
+    c_th = J_e + m_e * ell * (x_e - cg)
+    c_n = m_e * ell * phi[node[x_e]] + J_e * psi[node[x_e]]
+    N = omega.size
+    nz = N + 3
+    iy, ith, iq, idl = 0, 1, slice(2, 2 + N), nz - 1
+    Mz = np.zeros((nz, nz))
+    Mz[iy, iy], Mz[ith, ith] = M, I
+    Mz[iq, iq] = np.eye(N)
+    Mz[:-1, idl] = np.concatenate([[m_e * ell, c_th], c_n])
+    Mz[idl, idl] = engine.gimbal_inertia
+    if engine.equation == "eq23":
+        Mz[idl, :-1] = Mz[:-1, idl]
+    Kz = np.zeros((nz, nz))
+    Cz = np.zeros((nz, nz))
+    Kz[iq, iq] = np.diag(omega**2)
+    Cz[iq, iq] = np.diag(2 * zeta * omega)
+    aero = np.concatenate([[N_alpha, M_alpha], W[:, 0], [0.0]])
+    e_z = np.zeros(nz)
+    e_z[ith], e_z[iq] = -1.0, a_n
+    e_v = np.zeros(nz)
+    e_v[iy] = -1.0 / condition.velocity
+    Kz -= np.outer(aero, e_z)
+    Cz -= np.outer(aero, e_v)
+    g_vec = np.concatenate([[1.0, gimbal - cg], W[:, 1], [0.0]])
+    f_g = np.zeros(nz)            # F_g = -(f_g . z)
+    f_g[iq], f_g[idl] = T * psi[node[gimbal]], Tc
+    Kz += np.outer(g_vec, f_g)
+    Kz[iy, ith] += T              # tilted thrust: -T theta on the drift
+    Kz[ith, iq] -= T * phi[node[gimbal]]   # thrust line offset u_e: +T u_e about the CG
+    acts = control.actuator
+    Kz[idl, idl] += acts.stiffness + engine.spring
+    Cz[idl, idl] += engine.damping
+    if engine.equation == "eq23":
+        pend = m_e * ell * a_x
+        Kz[idl, idl] += pend
+        Kz[idl, iq] += pend * psi[node[gimbal]]
+    b_a = np.zeros(nz)
+    b_a[idl] = acts.stiffness
+    b_t = np.zeros(nz)
+    b_t[idl] = 1.0
+    A, B, names = _first_order(Mz, Kz, Cz, aero, b_a, b_t, acts, N)
+    return FlightModel(
+        label=label, condition=condition, control=control, mass=M, inertia=I, cg=cg,
+        thrust=T, axial_acceleration=a_x, gimbal=float(gimbal), engine_x=x_e,
+        engine=engine, normal_force=N_alpha, center_of_pressure=x_cp,
+        mu_alpha=N_alpha * (cg - x_cp) / I, mu_c=Tc * (gimbal - cg) / I,
+        K0=m_e * ell / M, K1=c_th / I, system=system, omega=omega, zeta=zeta, kind=kind,
+        aero_force=W[:, 0].copy(), aero_moment=M_alpha, a_n=a_n,
+        phi_g=phi[node[gimbal]].copy(), psi_g=psi[node[gimbal]].copy(),
+        phi_e=phi[node[x_e]].copy(), psi_e=psi[node[x_e]].copy(),
+        psi_gyro=psi[node[control.gyro_station]].copy(),
+        mass_matrix=Mz, stiffness=Kz, damping=Cz, gust_input=aero, delta_a_input=b_a,
+        torque_input=b_t, A=A, B=B, state_names=names,
+    )
+
+
+def _merge_aero(system: ModalSystem, k: int) -> ModalSystem:
+    """Sum the ``k`` aero segment columns into one (they share the history alpha_T)."""
+    f = system.modal_force
+    sm, ss = system.static_moment, system.static_shear
+    return replace(
+        system, patterns=(system.patterns[0],) + system.patterns[k:],
+        modal_force=np.column_stack([f[:, :k].sum(axis=1), f[:, k:]]),
+        static_moment=np.concatenate([sm[..., :k].sum(axis=-1, keepdims=True),
+                                      sm[..., k:]], axis=-1),
+        static_shear=np.concatenate([ss[..., :k].sum(axis=-1, keepdims=True),
+                                     ss[..., k:]], axis=-1),
+    )
+
+
+def _segment_mean(x: np.ndarray, f: np.ndarray, edges: np.ndarray, vals: np.ndarray
+                  ) -> float:
+    """``sum_k vals_k int_{edge_k} f dx`` with ``f`` linear between the nodes ``x``
+    (the edges are mesh nodes, so trapezoids on the nodes inside are exact)."""
+    total = 0.0
+    for (a, b), v in zip(edges, vals):
+        inside = (x >= a - 1e-9) & (x <= b + 1e-9)
+        total += v * float(trapezoid(f[inside], x[inside]))
+    return total
+
+
+def _first_order(Mz, Kz, Cz, aero, b_a, b_t, acts: Actuator, N: int):
+    """States ``[theta, q, delta, y', theta', q', delta', delta_a, (w)]`` (the drift
+    ``y`` itself is dropped: nothing depends on it)."""
+    nz = Mz.shape[0]
+    Minv = np.linalg.inv(Mz)
+    keep = np.arange(1, nz)  # z without y
+    if np.any(Kz[:, 0] != 0):
+        raise ModelError("internal: the drift y must not carry stiffness")
+    has_valve = acts.valve_delay > 0
+    n = (nz - 1) + nz + 1 + int(has_valve)
+    A = np.zeros((n, n))
+    B = np.zeros((n, 3))
+    pz, pv = slice(0, nz - 1), slice(nz - 1, 2 * nz - 1)
+    ia = 2 * nz - 1
+    A[pz, nz - 1 + 1:2 * nz - 1] = np.eye(nz - 1)
+    A[pv, pz] = -(Minv @ Kz)[:, keep]
+    A[pv, pv] = -Minv @ Cz
+    A[pv, ia] = Minv @ b_a
+    B[pv, 1] = Minv @ aero
+    B[pv, 2] = Minv @ b_t
+    c = acts.compressibility
+    i_ddelta = nz - 1 + nz - 1   # delta' in the velocity block
+    A[ia, i_ddelta] = c / (1 + c)
+    if has_valve:
+        iw = ia + 1
+        A[ia, iw] = 1.0 / (1 + c)
+        A[iw, ia] = -acts.loop_gain / acts.valve_delay
+        A[iw, iw] = -1.0 / acts.valve_delay
+        B[iw, 0] = acts.loop_gain / acts.valve_delay
+    else:
+        A[ia, ia] = -acts.loop_gain / (1 + c)
+        B[ia, 0] = acts.loop_gain / (1 + c)
+    q = [f"q{i + 1}" for i in range(N)]
+    names = (["theta"] + q + ["delta", "y'", "theta'"] + [s + "'" for s in q]
+             + ["delta'", "delta_a"] + (["w"] if has_valve else []))
+    return A, B, tuple(names)

@@ -1,0 +1,333 @@
+r"""Gust response of the coupled in-flight model: discrete gusts in time, random gusts
+in frequency, bending moments by mode acceleration (seed 001 eqs 24-27, Figs. 12-14),
+and the limit cycle of a hydraulic damping that turns negative (seed sec. 4.1).
+
+Loads
+-----
+The airframe carries four load patterns (:attr:`FlightModel.system`): the running aero
+load per unit ``alpha_T``, the engine's lateral force at the gimbal
+``F_g = -T_c delta - T psi_el(x_g)``, and the swiveling engines' extra inertia at their
+CG, a force ``-m_e l delta''`` and a couple ``-J_e delta''``. With their histories
+``g(t)``, the pseudostatic moment is ``M_R = sum_k M_s,k(x) g_k(t)`` (inertia relief of a
+free vehicle), the dynamic part ``M_F = -sum_n m_n(x) (q_n'' + 2 zeta_n w_n q_n') / w_n^2``
+and the total ``M_T = M_R + M_F`` (mode acceleration, seed eq 24 with its damping term);
+the mode-displacement sum ``sum m_n q_n`` (eq 25) is returned beside it for checking.
+Moments follow :mod:`beams.conventions` (seed 001 uses the opposite sign). Between the
+gimbal and the engine CG the recovered moment is not meaningful: the engines are lumped
+at their CG on the beam.
+
+Gusts
+-----
+A gust of lateral velocity ``V_w(t)`` is the angle of attack ``alpha_g = V_w / V_0``
+applied at once along the vehicle (as the seed's eq 15; no nose-to-tail lag).
+1-cosine: ``V_w = (V_m / 2)(1 - cos(2 pi t / t_g))``; triangular: linear up to ``V_m``
+at ``t_g / 2`` and back to zero at ``t_g``; ``t_g = L_g / V_0`` for gust length ``L_g``
+(twice the gradient distance). Time responses use python-control's
+:func:`control.forced_response` (exact for inputs linear between samples).
+
+Random gusts: ``E[M^2] = int |H_M(i w)|^2 P_alpha(w) dw`` with the closed-loop transfer
+``H_M`` from ``alpha_g`` to the moment and ``P_alpha`` of
+:meth:`loads.environment.spectra.GustSpectrum.angle_of_attack`, on the quadrature of
+:func:`loads.response.random_response.frequency_grid` built on the closed-loop poles.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from beams.conventions import node_section
+from fem import checks
+from fem.errors import InputError, ModelError
+from loads.environment.gusts import discrete_gust
+from loads.environment.spectra import GustSpectrum
+from loads.flight.actuator import RateDamping
+from loads.flight.model import FlightModel
+from loads.response.random_response import frequency_grid
+from loads.response.recovery import ModalHistory, acceleration_terms
+
+
+@dataclass(frozen=True)
+class GustTimeResponse:
+    """Time response of the closed loop to a gust.
+
+    Attributes
+    ----------
+    t : (n_t,) s; alpha_g, alpha_T : (n_t,) rad; delta, delta_rate, delta_acc : engine
+    angle (rad), rate, acceleration; delta_c : command (rad); theta : rigid pitch (rad).
+    q, qd, qdd : (N, n_t) elastic modal coordinates and derivatives (mass-normalized).
+    element_x : (n_el, 2) stations; moment_static (M_R), moment_dynamic (M_F),
+    moment (M_T = M_R + M_F), moment_displacement (eq 25) : (n_el, 2, n_t) N m.
+    histories : (4, n_t) the pattern histories ``[alpha_T, F_g, -m_e l delta'',
+    -J_e delta'']``.
+    """
+
+    t: np.ndarray
+    alpha_g: np.ndarray
+    alpha_T: np.ndarray
+    theta: np.ndarray
+    delta: np.ndarray
+    delta_rate: np.ndarray
+    delta_acc: np.ndarray
+    delta_c: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    element_x: np.ndarray
+    moment_static: np.ndarray
+    moment_dynamic: np.ndarray
+    moment: np.ndarray
+    moment_displacement: np.ndarray
+    histories: np.ndarray
+
+    def at(self, station: float, what: str = "moment") -> np.ndarray:
+        """History at the section just aft of node ``station`` of ``moment``,
+        ``moment_static``, ``moment_dynamic`` or ``moment_displacement``."""
+        if what not in ("moment", "moment_static", "moment_dynamic", "moment_displacement"):
+            raise InputError("what", what, "must name a moment field")
+        e, end = node_section(self.element_x, station)
+        return getattr(self, what)[e, end]
+
+    def peak_moment(self) -> np.ndarray:
+        """(n_el, 2) largest ``|M_T|`` over time."""
+        return np.abs(self.moment).max(axis=-1)
+
+
+def gust_response(model: FlightModel, shape: str, amplitude: float, length: float,
+                  duration: float = 4.0, dt: float | None = None) -> GustTimeResponse:
+    """Closed-loop time response to a discrete gust of ``shape`` (``"1-cosine"`` or
+    ``"triangular"``), velocity ``amplitude`` and ``length``, over ``duration`` s.
+
+    ``dt`` (s) is the output spacing (the solution is exact between samples for the
+    piecewise-linear input); default 1/80 of the first bending period, so that the
+    peaks are sampled within ``1 - cos(pi / 80)`` = 0.08 %.
+    """
+    if dt is None:
+        dt = first_bending_period(model) / 80
+    checks.positive("dt", dt)
+    checks.positive("duration", duration)
+    if duration <= 10 * dt:
+        raise InputError("duration", duration, f"must exceed 10 dt = {10 * dt:g} s")
+    V = model.condition.velocity
+    t = np.arange(0.0, duration + 0.5 * dt, dt)
+    a_g = discrete_gust(shape, amplitude, length, V, t)
+    return response_to(model, t, a_g)
+
+
+def first_bending_period(model: FlightModel) -> float:
+    """Period (s) of the lowest elastic bending mode of the model (of its lowest elastic
+    mode when it keeps no bending mode)."""
+    bend = [w for w, k in zip(model.omega, model.kind) if k == "bending"]
+    return float(2 * np.pi / (bend[0] if bend else model.omega[0]))
+
+
+def response_to(model: FlightModel, t: np.ndarray, alpha_g: np.ndarray) -> GustTimeResponse:
+    """Closed-loop response to a gust angle-of-attack history ``alpha_g`` at ``t``."""
+    cl = model.closed_loop()
+    _require_stable(cl)
+    U = np.zeros((3, t.size))
+    U[0] = alpha_g
+    res = ct.forced_response(cl, T=t, U=U)
+    return _assemble(model, t, alpha_g, np.asarray(res.outputs), list(cl.output_labels))
+
+
+def _require_stable(cl) -> None:
+    p = np.asarray(cl.poles())
+    if np.any(p.real >= 0):
+        worst = p[np.argmax(p.real)]
+        raise ModelError(f"the closed loop is unstable (pole {worst:.4g}): a gust response "
+                         "grows without bound; see loads.flight.stability.stability")
+
+
+def _assemble(model: FlightModel, t, alpha_g, Y, labels) -> GustTimeResponse:
+    n = model.n_plant
+    N = model.n_modes
+    X, Xd = Y[:n], Y[n:2 * n]
+    idx = {nm: i for i, nm in enumerate(model.state_names)}
+    q = X[[idx[f"q{i + 1}"] for i in range(N)]]
+    qd = X[[idx[f"q{i + 1}'"] for i in range(N)]]
+    qdd = Xd[[idx[f"q{i + 1}'"] for i in range(N)]]
+    delta, ddelta = X[idx["delta"]], X[idx["delta'"]]
+    dddelta = Xd[idx["delta'"]]
+    alpha_T = Y[labels.index("alpha_T")]
+    e = model.engine
+    Tc = model.thrust * model.control.swivel_fraction
+    F_g = -Tc * delta - model.thrust * (model.psi_g @ q)
+    g = np.vstack([alpha_T, F_g, -e.mass * e.offset * dddelta, -e.inertia * dddelta])
+    md = model.system.modes
+    el = model.system.elastic
+    m_n = md.moment[:, :, el]
+    M_R = model.system.static_moment @ g
+    hist = ModalHistory(t=t, q=q, qd=qd, qdd=qdd, zeta=model.zeta)
+    M_F = -(m_n @ acceleration_terms(model.system, hist))
+    return GustTimeResponse(
+        t=t, alpha_g=np.asarray(alpha_g, float), alpha_T=alpha_T, theta=X[idx["theta"]],
+        delta=delta, delta_rate=ddelta, delta_acc=dddelta,
+        delta_c=Y[labels.index("delta_c")], q=q, qd=qd, qdd=qdd,
+        element_x=md.element_x, moment_static=M_R, moment_dynamic=M_F, moment=M_R + M_F,
+        moment_displacement=m_n @ q, histories=g)
+
+
+@dataclass(frozen=True)
+class RandomGustLoads:
+    """rms loads of the closed loop under a continuous-turbulence spectrum.
+
+    element_x : (n_el, 2); rms_moment : (n_el, 2) N m (mode acceleration);
+    rms_alpha_T, rms_delta : rad; spectrum : the gust PSD; n_points : quadrature size;
+    cutoff : rad/s, upper end of the integration.
+    """
+
+    element_x: np.ndarray
+    rms_moment: np.ndarray
+    rms_alpha_T: float
+    rms_delta: float
+    spectrum: GustSpectrum
+    n_points: int
+    cutoff: float
+
+
+def random_gust_loads(model: FlightModel, spectrum: GustSpectrum,
+                      cutoff: float | None = None) -> RandomGustLoads:
+    """rms bending moment, angle of attack and engine angle through the closed loop.
+
+    ``cutoff`` (rad/s): the spectrum is integrated up to it; default the highest elastic
+    mode kept. Above it the model does not hold: the static correction of mode
+    acceleration stands for the truncated modes only below their frequencies (above, the
+    recovered moment tends to a spurious plateau instead of zero), and the uniform gust
+    angle of attack of eq 15 ignores that gusts shorter than the vehicle
+    (``2 pi V / omega`` < 5.4 m at 407 rad/s and 350 m/s) average out along it. With a
+    von Karman spectrum (``omega^(-5/3)``) the plateau would dominate the variance.
+    ``np.inf`` integrates everything (for checks on quantities without the plateau).
+    """
+    w_cut = float(model.omega.max()) if cutoff is None else float(cutoff)
+    if not w_cut > 0:
+        raise InputError("cutoff", cutoff, "must be > 0 rad/s")
+    cl = model.closed_loop()
+    _require_stable(cl)
+    p = np.asarray(cl.poles())
+    osc = p[(p.imag > 1e-9)]
+    wn, zn = np.abs(osc), -osc.real / np.abs(osc)
+    psd = spectrum.angle_of_attack(model.condition.velocity)
+    real = -p[np.abs(p.imag) <= 1e-9].real
+    feats = tuple(psd.features) + tuple((0.0, float(r)) for r in real if r > 0)
+    if np.isfinite(w_cut):  # a grid break at the cutoff itself
+        feats = feats + ((w_cut, 0.01 * w_cut),)
+    nodes, weights = frequency_grid(wn, zn, feats)
+    keep = nodes <= w_cut * (1 + 1e-12)
+    nodes, weights = nodes[keep], weights[keep]
+    H = _moment_transfer(model, cl, nodes)  # dict of complex arrays
+    pw = np.asarray(psd(nodes), float) * weights
+    ms = np.einsum("f,ejf->ej", pw, np.abs(H["moment"]) ** 2)
+    return RandomGustLoads(
+        element_x=model.system.modes.element_x, rms_moment=np.sqrt(ms),
+        rms_alpha_T=float(np.sqrt(pw @ np.abs(H["alpha_T"]) ** 2)),
+        rms_delta=float(np.sqrt(pw @ np.abs(H["delta"]) ** 2)),
+        spectrum=spectrum, n_points=int(nodes.size), cutoff=w_cut)
+
+
+def _moment_transfer(model: FlightModel, cl, omega: np.ndarray) -> dict[str, np.ndarray]:
+    """Closed-loop transfer functions from ``alpha_g`` at ``omega`` (rad/s)."""
+    G = np.asarray(ct.frequency_response(cl[:, 0], omega).complex)[:, 0, :]  # (out, f)
+    labels = list(cl.output_labels)
+    n, N = model.n_plant, model.n_modes
+    idx = {nm: i for i, nm in enumerate(model.state_names)}
+    s = 1j * omega
+    q = G[[idx[f"q{i + 1}"] for i in range(N)]]
+    d = G[idx["delta"]]
+    dd = G[n + idx["delta'"]]
+    a_T = G[labels.index("alpha_T")]
+    e = model.engine
+    Tc = model.thrust * model.control.swivel_fraction
+    g = np.vstack([a_T, -Tc * d - model.thrust * (model.psi_g @ q),
+                   -e.mass * e.offset * dd, -e.inertia * dd])
+    w = model.omega[:, None]
+    m_n = model.system.modes.moment[:, :, model.system.elastic]
+    dyn = (s**2 + 2 * model.zeta[:, None] * w * s) * q / w**2
+    moment = model.system.static_moment @ g - m_n @ dyn
+    return {"moment": moment, "alpha_T": a_T, "delta": d}
+
+
+@dataclass(frozen=True)
+class LimitCycle:
+    """Nonlinear time response with a :class:`~loads.flight.actuator.RateDamping` engine damper.
+
+    Attributes
+    ----------
+    t : (n_t,) s; delta_rate : (n_t,) engine rate (rad/s); q1 : first bending coordinate.
+    frequency_hz : oscillation frequency of the last ``window`` seconds (zero crossings
+        of the engine rate); first_bending_hz : the open-loop first bending frequency.
+    rate_amplitude : engine-rate amplitude (rad/s) in that window; describing_band :
+        the rate band where the damper's equivalent damping is negative.
+    element_x : (n_el, 2); peak_nonlinear, peak_linear : (n_el, 2) peak ``|M_T|`` with
+        the nonlinear damper (limit cycle, ``M_LC``) and with the linear one (``M_D``).
+    ratio : ``M_LC / M_D`` along the vehicle (seed Fig. 12's quantity).
+    """
+
+    t: np.ndarray
+    delta_rate: np.ndarray
+    q1: np.ndarray
+    frequency_hz: float
+    first_bending_hz: float
+    rate_amplitude: float
+    describing_band: tuple[float, float]
+    element_x: np.ndarray
+    peak_nonlinear: np.ndarray
+    peak_linear: np.ndarray
+    ratio: np.ndarray
+
+
+def limit_cycle(model: FlightModel, law: RateDamping, alpha_g_t: np.ndarray,
+                t: np.ndarray, window: float = 1.0) -> LimitCycle:
+    """Integrate the closed loop with the engine damping torque ``law.torque(delta')``
+    in place of ``B_e delta'`` (:func:`scipy.integrate.solve_ivp`, LSODA, rtol 1e-8:
+    the oscillation's amplitude is set by a balance of small energy terms, so it is
+    integrated tightly) under the gust ``alpha_g_t`` sampled at ``t`` (linear between).
+
+    ``law.damping`` must equal the model's engine damping (the linear model's slope).
+    """
+    if not np.isclose(law.damping, model.engine.damping, rtol=1e-12):
+        raise InputError("law.damping", law.damping,
+                         f"must equal the model's engine damping {model.engine.damping}")
+    cl = model.closed_loop()
+    _require_stable(cl)
+    labels = list(cl.output_labels)
+    c_rate = cl.C[model.index("delta'")]  # the plant-state outputs come first
+    b_g, b_tau = cl.B[:, 0], cl.B[:, 2]
+    A = cl.A
+
+    def rhs(time, x):
+        r = c_rate @ x
+        tau = law.damping * r - float(law.torque(r))  # replaces -B_e r by -tau_d(r)
+        return A @ x + b_g * np.interp(time, t, alpha_g_t) + b_tau * tau
+
+    sol = solve_ivp(rhs, (t[0], t[-1]), np.zeros(A.shape[0]), method="LSODA", t_eval=t,
+                    rtol=1e-8, atol=1e-12, max_step=float(t[1] - t[0]))
+    if not sol.success:
+        raise ModelError(f"limit-cycle integration failed: {sol.message}")
+    X = sol.y
+    Y = cl.C @ X + cl.D[:, [0]] * alpha_g_t[None, :]
+    tau = law.damping * (c_rate @ X) - law.torque(c_rate @ X)
+    Y = Y + cl.D[:, [2]] * tau[None, :]
+    nonlin = _assemble(model, t, alpha_g_t, Y, labels)
+    lin = response_to(model, t, alpha_g_t)
+    rate = nonlin.delta_rate
+    last = t >= t[-1] - window
+    r = rate[last]
+    zc = np.flatnonzero(np.diff(np.sign(r - r.mean())) > 0)
+    if zc.size < 2:
+        raise ModelError("no sustained oscillation in the last window: no limit cycle")
+    tt = t[last]
+    freq = (zc.size - 1) / (tt[zc[-1]] - tt[zc[0]])
+    bend = [w for w, k in zip(model.omega, model.kind) if k == "bending"]
+    pk_nl = np.abs(nonlin.moment).max(axis=-1)
+    pk_l = np.abs(lin.moment).max(axis=-1)
+    ratio = np.divide(pk_nl, pk_l, out=np.ones_like(pk_nl), where=pk_l > 0)
+    return LimitCycle(t=t, delta_rate=rate, q1=nonlin.q[[k == "bending" for k in
+                                                          model.kind]][0],
+                      frequency_hz=float(freq), first_bending_hz=float(bend[0] / (2 * np.pi)),
+                      rate_amplitude=float(0.5 * (r.max() - r.min())),
+                      describing_band=law.negative_band(), element_x=nonlin.element_x,
+                      peak_nonlinear=pk_nl, peak_linear=pk_l, ratio=ratio)

@@ -1,0 +1,79 @@
+"""``missile-dynamics check``: a vehicle's summary once its files have been read: units,
+mass properties per stage and per body, and what each analysis will use."""
+
+from __future__ import annotations
+
+from dataclasses import fields
+
+from loads.analyses.flight import flight_condition, turbulence
+from loads.analyses.ground_wind import air_density, wind_profile
+from loads.options import FlightOptions, GroundWindOptions, Options, ReleaseOptions
+from loads.report.output import Column, Output, Table
+from loads.report.sections import ANALYSES
+from loads.vehicle import Vehicle
+from loads.vehicle.summary import body_properties, stage_properties
+
+
+def check_output(vehicle: Vehicle) -> Output:
+    u = vehicle.units
+    L, m, inertia = u.length, u.label("mass"), u.label("inertia")
+    cols = (Column("part"), Column("from", L, ".4g"), Column("to", L, ".4g"),
+            Column("mass", m, ".6g"), Column("CG", L, ".4f"),
+            Column("pitch inertia", inertia, ".5g"))
+
+    def rows(parts):
+        return tuple((p.label, p.x_fwd, p.x_aft, p.properties.mass, p.properties.cg,
+                      p.properties.pitch_inertia) for p in parts)
+
+    stages, bodies = stage_properties(vehicle), body_properties(vehicle)
+    tables = (
+        Table("mass properties per stage (flying stack at ignition, tanks full)", cols,
+              rows(stages)),
+        Table("mass properties per body at lift-off (bodies between joints)", cols,
+              rows(bodies)),
+        Table("what each analysis will use", (Column("analysis"), Column("uses")),
+              tuple((a.name, _uses(vehicle, a.name, a.options)) for a in ANALYSES.values())),
+    )
+    src = vehicle.source
+    summary = (
+        f"file: {src.path if src else 'built in Python'} ({vehicle.table.n_bays} bays, "
+        f"{vehicle.elements_per_bay} elements per bay)",
+        f"units: {u.name} (length {L}, mass {m}, time s, force {u.force}); gravity "
+        f"{vehicle.gravity:.6g} {u.label('acceleration')}",
+        f"{len(vehicle.masses)} point masses, {len(vehicle.joints)} joints, "
+        f"{len(vehicle.tanks)} tanks, {len(vehicle.stages)} stages; launcher: "
+        + ("none" if vehicle.launcher is None else f"x = {vehicle.launcher.x:g} {L}"),
+    )
+    data = {"vehicle": vehicle.name, "units": u.name, "valid": True,
+            "stages": [_part(p) for p in stages], "bodies": [_part(p) for p in bodies],
+            "analyses": {a.name: _uses(vehicle, a.name, a.options) for a in ANALYSES.values()}}
+    return Output(f"{vehicle.name}: the vehicle file is valid", summary, tables, (), (), (),
+                  data)
+
+
+def _part(p) -> dict:
+    return {"label": p.label, "x_fwd": p.x_fwd, "x_aft": p.x_aft, "mass": p.properties.mass,
+            "cg": p.properties.cg, "pitch_inertia": p.properties.pitch_inertia}
+
+
+def _uses(vehicle: Vehicle, name: str, cls: type[Options]) -> str:
+    """One line: not applicable and why, or the options the file changes and the
+    physical defaults resolved in the vehicle's units."""
+    a = ANALYSES[name]
+    opts = vehicle.options(cls)
+    reason = a.applies(vehicle, opts)
+    if reason is not None:
+        return f"not applicable: {reason}"
+    u = vehicle.units
+    parts = [f"{f.name} = {getattr(opts, f.name)}" for f in fields(opts)
+             if getattr(opts, f.name) != f.default]
+    if isinstance(opts, (GroundWindOptions, ReleaseOptions)):
+        parts.append(f"wind {wind_profile(u, opts).describe(u.length)}, air density "
+                     f"{air_density(u, opts):.5g} {u.label('density')}")
+    if isinstance(opts, FlightOptions):
+        c = flight_condition(vehicle, opts)
+        t = turbulence(u, opts)
+        parts.append(f"{c.label()}, V = {c.velocity:.5g} {u.label('velocity')}, rho = "
+                     f"{c.density:.4g} {u.label('density')}; turbulence {t.kind} sigma "
+                     f"{t.sigma:.4g} {u.label('velocity')}, L {t.scale_length:.5g} {u.length}")
+    return "; ".join(parts) if parts else "package defaults"

@@ -1,0 +1,333 @@
+"""Reading a vehicle file (TOML) and its station table (CSV), strictly.
+
+Every table and key must be one of :mod:`loads.vehicle.schema`; anything else is an
+error naming the file, the table, the key and the nearest valid name. Values are checked
+for type here (a number is not text, an integer is not 2.0) and for range by the parts
+of :mod:`loads.vehicle.model`, the same checks a vehicle built in Python passes. Every
+error is one :class:`fem.errors.InputError` line; nothing is computed before the whole
+vehicle has been read.
+"""
+
+from __future__ import annotations
+
+import csv
+import tomllib
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+import numpy as np
+
+from fem.errors import InputError
+from loads.environment.flight_condition import FlightCondition
+from loads.options import did_you_mean, nearest, options_class
+from loads.units import unit_system
+from loads.vehicle import schema
+from loads.vehicle.control import Actuator, ControlSystem
+from loads.vehicle.model import (
+    JointItem,
+    Launcher,
+    Longitudinal,
+    PointItem,
+    Source,
+    Stage,
+    StationTable,
+    Tank,
+    Vehicle,
+    item_label,
+)
+
+T = TypeVar("T")
+
+
+def load_vehicle(path: str | Path) -> Vehicle:
+    """Read a vehicle TOML file and the station CSV it names.
+
+    Raises
+    ------
+    InputError
+        One line naming the file, the table or row, the key and the value of the first
+        problem found: a missing or unreadable file, an unknown table or key (with the
+        nearest valid name), a wrong type, a value out of range, parts that do not fit
+        together (a mass off the vehicle, a tank naming no stage).
+    """
+    path = Path(path)
+    text = _read_text(path, "vehicle file")
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"vehicle file {path}", path.name, f"is not valid TOML: {err}"
+                         ) from None
+    r = _Reader(path.name)
+    r.tables(doc, schema.TABLES, ignore=schema.CAMPAIGN_TABLES)
+    head = r.keys(doc["vehicle"], schema.VEHICLE, "[vehicle]")
+    if head["format"] != schema.FORMAT_VERSION:
+        raise InputError(f"{path.name} [vehicle] format", head["format"],
+                         f"this package reads format {schema.FORMAT_VERSION}")
+    units = r.build("[vehicle] units", unit_system, head["units"])
+    csv_path = path.parent / head["stations"]
+    csv_text = _read_text(csv_path, f"{path.name} [vehicle] stations")
+    table = read_station_table(csv_path, csv_text)
+
+    def items(key: str, spec: schema.Table, make: Callable[..., T]) -> tuple[T, ...]:
+        out = []
+        for i, raw in enumerate(doc.get(key, [])):
+            kw = r.keys(raw, spec, item_label(key, i, str(raw.get("name", ""))))
+            if "name" in kw and kw["name"] is None:
+                kw["name"] = f"{key} {i + 1}" if key != "flight_condition" else ""
+            out.append(r.build(item_label(key, i, kw.get("name", "")), make, **kw))
+        return tuple(out)
+
+    launcher = None
+    if "launcher" in doc:
+        launcher = r.build("[launcher]", Launcher,
+                           **r.keys(doc["launcher"], schema.LAUNCHER, "[launcher]"))
+    longitudinal = None
+    if "longitudinal" in doc:
+        kw = r.keys(doc["longitudinal"], schema.LONGITUDINAL, "[longitudinal]")
+        kw["damping"] = tuple(kw["damping"])
+        longitudinal = r.build("[longitudinal]", Longitudinal, **kw)
+    analysis = r.keys(doc.get("analysis", {}), schema.ANALYSIS, "[analysis]")
+    settings = tuple(r.build(f"[analysis.{name}]", options_class(name), **value)
+                     for name, value in analysis.items() if name != "flight_times")
+    try:
+        vehicle = Vehicle(
+            name=head["name"] or path.stem, table=table, units=units,
+            stages=items("stage", schema.STAGE, Stage),
+            elements_per_bay=head["elements_per_bay"], gravity=head["gravity"],
+            masses=items("mass", schema.MASS, PointItem),
+            joints=items("joint", schema.JOINT, JointItem),
+            tanks=items("tank", schema.TANK, Tank), launcher=launcher,
+            longitudinal=longitudinal, control=_control(r, doc.get("control")),
+            flight_conditions=items("flight_condition", schema.FLIGHT_CONDITION,
+                                    FlightCondition),
+            flight_times=tuple(analysis["flight_times"]), settings=settings,
+            source=Source(path, text, csv_path, csv_text))
+    except InputError as err:
+        raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
+    return vehicle
+
+
+def _control(r: _Reader, raw: dict | None) -> ControlSystem | None:
+    if raw is None:
+        return None
+    kw = r.keys(raw, schema.CONTROL, "[control]")
+    act = r.build("[control.actuator]", Actuator,
+                  **r.keys(kw.pop("actuator"), schema.ACTUATOR, "[control.actuator]"))
+    comp = (tuple(kw.pop("compensation_num")), tuple(kw.pop("compensation_den")))
+    return r.build("[control]", ControlSystem, actuator=act, compensation=comp, **kw)
+
+
+# --- the station table -----------------------------------------------------------
+
+
+def read_station_table(path: str | Path, text: str | None = None) -> StationTable:
+    """Read a station CSV: columns ``x_fwd, x_aft, EI, KAG, EA, rhoA, rhoI, diameter``
+    (optional ``note``), one row per bay, forward to aft and contiguous; ``#`` lines are
+    comments. Errors name the file, the line and the column."""
+    path = Path(path)
+    text = _read_text(path, "station table") if text is None else text
+    lines = [(n, ln) for n, ln in enumerate(text.splitlines(), start=1)
+             if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        raise InputError(f"station table {path.name}", "empty", "needs a header line and "
+                         "one row per bay")
+    rows = list(csv.reader([ln for _, ln in lines]))
+    header = [h.strip() for h in rows[0]]
+    valid = [c for c, _, _ in schema.CSV_COLUMNS]
+    for h in header:
+        if h not in valid:
+            raise InputError(f"{path.name} line {lines[0][0]} column", h,
+                             "unknown" + did_you_mean(h, valid))
+    missing = [c for c in valid if c != "note" and c not in header]
+    if missing:
+        raise InputError(f"{path.name} line {lines[0][0]} columns", header,
+                         f"missing {', '.join(missing)}")
+    if len(rows) < 2:
+        raise InputError(f"{path.name}", "no rows", "needs at least one bay")
+    data: dict[str, list[float]] = {c: [] for c in valid if c != "note"}
+    notes = []
+    for (line_no, _), row in zip(lines[1:], rows[1:]):
+        if len(row) != len(header):
+            raise InputError(f"{path.name} line {line_no}", f"{len(row)} fields",
+                             f"needs {len(header)}, one per column of the header")
+        cells = dict(zip(header, (c.strip() for c in row)))
+        for c in data:
+            data[c].append(_csv_number(path.name, line_no, c, cells[c]))
+        notes.append(cells.get("note", ""))
+    x_fwd, x_aft = np.array(data["x_fwd"]), np.array(data["x_aft"])
+    line_of = [n for n, _ in lines[1:]]
+    for i in range(len(x_fwd)):
+        if not x_aft[i] > x_fwd[i]:
+            raise InputError(f"{path.name} line {line_of[i]} x_aft", x_aft[i],
+                             f"must lie aft of x_fwd {x_fwd[i]:g}")
+        if i and x_fwd[i] != x_aft[i - 1]:
+            how = "overlaps" if x_fwd[i] < x_aft[i - 1] else "leaves a gap after"
+            raise InputError(f"{path.name} line {line_of[i]} x_fwd", x_fwd[i],
+                             f"{how} the previous bay (x_aft {x_aft[i - 1]:g}): bays must "
+                             "be contiguous")
+    try:
+        return StationTable(stations=np.concatenate([x_fwd[:1], x_aft]),
+                            EI=np.array(data["EI"]), KAG=np.array(data["KAG"]),
+                            EA=np.array(data["EA"]), rhoA=np.array(data["rhoA"]),
+                            rhoI=np.array(data["rhoI"]),
+                            diameter=np.array(data["diameter"]), notes=tuple(notes))
+    except InputError as err:
+        # "bay N column" -> the file's line of that bay
+        field = err.field
+        if field.startswith("bay "):
+            n, col = field[4:].split(" ", 1)
+            field = f"line {line_of[int(n) - 1]} {col}"
+        raise InputError(f"{path.name} {field}", err.value, err.expected) from None
+
+
+def _csv_number(file: str, line: int, column: str, cell: str) -> float:
+    try:
+        v = float(cell)
+    except ValueError:
+        raise InputError(f"{file} line {line} {column}", cell, "must be a number") from None
+    if np.isnan(v) or (np.isinf(v) and not (column == "KAG" and v > 0)):
+        raise InputError(f"{file} line {line} {column}", cell, "must be finite"
+                         + (" (or inf: shear-rigid)" if column == "KAG" else ""))
+    return v
+
+
+# --- files and TOML tables -----------------------------------------------------------
+
+
+def _read_text(path: Path, what: str) -> str:
+    if not path.exists():
+        raise InputError(what, str(path), "does not exist")
+    if not path.is_file():
+        raise InputError(what, str(path), "is not a file")
+    try:
+        raw = path.read_bytes()
+    except OSError as err:
+        raise InputError(what, str(path), f"cannot be read: {err.strerror}") from None
+    if not raw.strip():
+        raise InputError(what, str(path), "is empty")
+    if b"\0" in raw:
+        raise InputError(what, str(path), "is a binary file, not text")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise InputError(what, str(path), f"is not UTF-8 text (byte {err.start})") from None
+
+
+class _Reader:
+    """Checks a TOML document against the schema, naming ``file`` in every error."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+
+    def tables(self, doc: dict, specs: tuple[schema.Table, ...],
+               ignore: tuple[str, ...] = ()) -> None:
+        by_name = {t.name: t for t in specs}
+        for name, value in doc.items():
+            if name in ignore:
+                continue
+            if name not in by_name:
+                form = f"[[{name}]]" if isinstance(value, list) else f"[{name}]"
+                close = nearest(name, by_name)
+                hint = (f"; did you mean {by_name[close].header}?" if close else
+                        "; valid: " + ", ".join(t.header for t in specs))
+                raise InputError(f"{self.file} {form}", _brief(value), "unknown table" + hint)
+            spec = by_name[name]
+            if spec.array and not (isinstance(value, list)
+                                   and all(isinstance(v, dict) for v in value)):
+                raise InputError(f"{self.file} {spec.header}", _brief(value),
+                                 f"must be an array of tables, written {spec.header}")
+            if not spec.array and not isinstance(value, dict):
+                raise InputError(f"{self.file} {spec.header}", _brief(value),
+                                 f"must be a table, written {spec.header}")
+        for spec in specs:
+            if spec.required and spec.name not in doc:
+                raise InputError(f"{self.file} {spec.header}", None, "is required")
+
+    def keys(self, raw: dict, spec: schema.Table, where: str, fill: bool = True
+             ) -> dict[str, Any]:
+        """The keys of ``raw``, typed, with the defaults of the keys not given (unless
+        not ``fill``); sub-tables as raw dicts, except ``[analysis.*]``: typed, unfilled
+        (the options classes hold their defaults)."""
+        subs = {s.name.rsplit(".", 1)[-1]: s for s in spec.subtables}
+        valid = spec.key_names + tuple(subs)
+        out: dict[str, Any] = {}
+        for key, value in raw.items():
+            if key in subs:
+                if not isinstance(value, dict):
+                    raise InputError(f"{self.file} {where} {key}", _brief(value),
+                                     f"must be a table, written [{spec.name}.{key}]")
+                out[key] = (self.keys(value, subs[key], f"[{spec.name}.{key}]", fill=False)
+                            if spec.name == "analysis" else value)
+                continue
+            if key not in spec.key_names:
+                raise InputError(f"{self.file} {where} {key}", _brief(value),
+                                 "unknown key" + did_you_mean(key, valid))
+            out[key] = self.value(value, spec.key(key), f"{where} {key}")
+        for k in spec.keys if fill else ():
+            if k.name not in out:
+                if k.required:
+                    raise InputError(f"{self.file} {where} {k.name}", None, "is required")
+                out[k.name] = None if isinstance(k.default, schema.Described) else k.default
+        for name, s in subs.items():
+            if s.required and name not in out:
+                raise InputError(f"{self.file} [{spec.name}.{name}]", None, "is required")
+        return out
+
+    def value(self, value: Any, key: schema.Key, where: str) -> Any:
+        field = f"{self.file} {where}"
+        if key.type == "number":
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise InputError(field, value, f"must be a number, not {_kind(value)}")
+            return float(value)
+        if key.type == "integer":
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise InputError(field, value, f"must be an integer, not {_kind(value)}")
+            return value
+        if key.type == "bool":
+            if not isinstance(value, bool):
+                raise InputError(field, value, "must be true or false")
+            return value
+        if key.type == "text":
+            if not isinstance(value, str):
+                raise InputError(field, value, f"must be text in quotes, not {_kind(value)}")
+            if key.choices and value not in key.choices:
+                close = nearest(value, key.choices)
+                raise InputError(field, value, "must be one of "
+                                 + ", ".join(f'"{c}"' for c in key.choices)
+                                 + (f'; did you mean "{close}"?' if close else ""))
+            return value
+        if key.type == "numbers":
+            if not isinstance(value, list) or any(
+                    isinstance(v, bool) or not isinstance(v, (int, float)) for v in value):
+                raise InputError(field, _brief(value), "must be a list of numbers")
+            return [float(v) for v in value]
+        raise AssertionError(key.type)  # pragma: no cover
+
+    def build(self, where: str, make: Callable[..., T], *args: Any, **kw: Any) -> T:
+        """``make(*args, **kw)`` with its InputError located in the file."""
+        try:
+            return make(*args, **kw)
+        except InputError as err:
+            field = err.field
+            prefix = f"{self.file} {where}"
+            if not field.startswith("["):
+                field = f"{prefix} {field}" if field not in where else prefix
+            else:
+                field = f"{self.file} {field}"
+            raise InputError(field, err.value, err.expected) from None
+
+
+def _kind(value: Any) -> str:
+    return {bool: "true/false", str: "text", int: "an integer", float: "a number",
+            list: "a list", dict: "a table"}.get(type(value), type(value).__name__)
+
+
+def _brief(value: Any) -> Any:
+    if isinstance(value, dict):
+        return "{" + ", ".join(list(value)[:4]) + ("..." if len(value) > 4 else "") + "}"
+    if isinstance(value, list) and value and isinstance(value[0], dict):
+        return f"{len(value)} table(s)"
+    return value
+
+

@@ -1,0 +1,276 @@
+"""The vehicle file format, declared once: every table and key, its type, unit and
+default. The reader (:mod:`loads.vehicle.reader`) enforces it, and :func:`reference`
+renders it as the Markdown reference in the README (a test keeps the two equal).
+
+Format version 1. A file without ``[vehicle] format`` is read as version 1 (the format
+of every file written before the key existed).
+"""
+
+from __future__ import annotations
+
+import typing
+from dataclasses import MISSING, dataclass, fields
+from typing import Any, Literal
+
+from loads.options import ANALYSIS_OPTIONS, Options
+
+FORMAT_VERSION = 1
+
+Type = Literal["number", "integer", "text", "bool", "numbers", "table"]
+
+
+class _Required:
+    def __repr__(self) -> str:
+        return "required"
+
+
+REQUIRED: Any = _Required()
+
+
+class Described(str):
+    """A default that is a rule, not a value (``"the file name"``): shown as text."""
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of a table: ``type``, the quantity kind of its ``unit`` (None:
+    dimensionless or not a number), ``default`` (:data:`REQUIRED` if none) and ``doc``."""
+
+    name: str
+    type: Type
+    unit: str | None = None
+    default: Any = REQUIRED
+    doc: str = ""
+    choices: tuple[str, ...] = ()
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+
+@dataclass(frozen=True)
+class Table:
+    """A ``[table]`` or an ``[[array]]`` of tables, with its keys and sub-tables."""
+
+    name: str
+    array: bool
+    keys: tuple[Key, ...]
+    doc: str
+    subtables: tuple[Table, ...] = ()
+    required: bool = False
+
+    def key(self, name: str) -> Key:
+        return next(k for k in self.keys if k.name == name)
+
+    @property
+    def key_names(self) -> tuple[str, ...]:
+        return tuple(k.name for k in self.keys)
+
+    @property
+    def header(self) -> str:
+        return f"[[{self.name}]]" if self.array else f"[{self.name}]"
+
+
+def options_table(cls: type[Options]) -> Table:
+    """The ``[analysis.<name>]`` table of an analysis's options."""
+    hints = typing.get_type_hints(cls)
+    keys = []
+    for f in fields(cls):
+        hint = hints[f.name]
+        args = [a for a in typing.get_args(hint) if a is not type(None)]
+        base = args[0] if args and typing.get_origin(hint) is not Literal else hint
+        choices: tuple[str, ...] = ()
+        if typing.get_origin(base) is Literal:
+            kind: Type = "text"
+            choices = typing.get_args(base)
+        else:
+            kind = {float: "number", int: "integer", bool: "bool", str: "text"}[base]
+        default = None if f.default is MISSING else f.default
+        keys.append(Key(f.name, kind, f.metadata.get("unit"), default,
+                        f.metadata.get("help", ""), choices))
+    return Table(cls.analysis.replace("-", "_"), False, tuple(keys),
+                 (cls.__doc__ or "").strip().split("\n")[0])
+
+
+VEHICLE = Table("vehicle", False, (
+    Key("format", "integer", None, FORMAT_VERSION, "version of this format"),
+    Key("name", "text", None, Described("the file name"), "vehicle name for tables and titles"),
+    Key("units", "text", None, "SI", "unit system of every number in both files",
+        ("SI", "US-ft", "US-in")),
+    Key("stations", "text", None, REQUIRED, "station CSV, relative to this file"),
+    Key("elements_per_bay", "integer", None, 4, "equal Timoshenko elements per bay "
+        "(attachments add nodes)"),
+    Key("gravity", "number", "acceleration", Described("9.80665 m/s^2 in the file's units"),
+        "standard gravity: the axial acceleration on the pad"),
+), "what the vehicle is, its units and its station table", required=True)
+
+MASS = Table("mass", True, (
+    Key("name", "text", None, Described("mass N"), "label"),
+    Key("x", "number", "length", REQUIRED, "station of its CG"),
+    Key("mass", "number", "mass", REQUIRED, "> 0"),
+    Key("inertia", "number", "inertia", 0.0, "pitch inertia about its own CG, >= 0"),
+), "point masses: equipment, engines, payload")
+
+JOINT = Table("joint", True, (
+    Key("name", "text", None, Described("joint N"), "label"),
+    Key("x", "number", "length", REQUIRED, "station, inside the vehicle"),
+    Key("stiffness", "number", "rotational_stiffness", REQUIRED, "> 0"),
+), "rotational spring joints between the sections forward and aft of a station")
+
+TANK = Table("tank", True, (
+    Key("name", "text", None, Described("tank N"), "label (slosh tables name tanks by it)"),
+    Key("stage", "integer", None, REQUIRED, "number of the [[stage]] that burns it"),
+    Key("top", "number", "length", REQUIRED, "forward end"),
+    Key("bottom", "number", "length", REQUIRED, "aft end (the liquid fills from it)"),
+    Key("radius", "number", "length", REQUIRED, "inner radius, > 0"),
+    Key("density", "number", "density", REQUIRED, "liquid density, > 0"),
+    Key("propellant_mass", "number", "mass", REQUIRED, "loaded liquid, at most the "
+        "capacity"),
+), "propellant tanks: upright flat-bottom cylinders")
+
+STAGE = Table("stage", True, (
+    Key("number", "integer", None, REQUIRED, "stage number, unique"),
+    Key("ignition", "number", "time", REQUIRED, "s from lift-off"),
+    Key("burn_time", "number", "time", REQUIRED, "> 0; its tanks drain in proportion"),
+    Key("thrust", "number", "force", REQUIRED, "constant thrust, > 0"),
+    Key("gimbal", "number", "length", REQUIRED, "thrust station"),
+    Key("aft_station", "number", "length", REQUIRED, "aft end of the stack this stage "
+        "flies (a station of the table; the first stage's is the table's aft end)"),
+), "stages, in any order (sorted by ignition)", required=True)
+
+LAUNCHER = Table("launcher", False, (
+    Key("x", "number", "length", REQUIRED, "support station"),
+    Key("lateral", "number", "stiffness", 0.0, "lateral spring to ground"),
+    Key("rotational", "number", "rotational_stiffness", 0.0, "rotational spring to "
+        "ground"),
+    Key("axial", "number", "stiffness", 0.0, "axial spring K_0 (longitudinal model)"),
+    Key("height", "number", "length", 0.0, "height of the support above the ground "
+        "(wind profile)"),
+), "the launcher support: springs to ground at one station")
+
+LONGITUDINAL = Table("longitudinal", False, (
+    Key("E", "number", "pressure", REQUIRED, "Young's modulus of the tank walls"),
+    Key("nu", "number", None, REQUIRED, "Poisson's ratio, in (0, 0.5)"),
+    Key("damping", "numbers", None, [], "target modal damping ratios of the first "
+        "launcher modes (dashpot calibration)"),
+    Key("rise_time", "number", "time", 1.0, "raised-cosine thrust build-up"),
+), "data of the longitudinal spring-mass analog (thrust build-up)")
+
+ACTUATOR = Table("control.actuator", False, (
+    Key("loop_gain", "number", "frequency", REQUIRED, "K_v / (A r), 1/s"),
+    Key("stiffness", "number", "rotational_stiffness", REQUIRED, "K_a: rod, mounts and "
+        "back-up structure"),
+    Key("area_arm", "number", "displacement_per_rad", REQUIRED, "A r: piston area times "
+        "lever arm"),
+    Key("valve_delay", "number", "time", 0.0, "valve action time (first-order lag)"),
+    Key("fluid_volume", "number", "volume", 0.0, "oil under compression (0: stiff oil)"),
+    Key("bulk_modulus", "number", "pressure", Described("required if fluid_volume > 0"),
+        "of the oil"),
+), "the hydraulic thrust-vector actuator", required=True)
+
+CONTROL = Table("control", False, (
+    Key("gyro_station", "number", "length", REQUIRED, "station of the attitude and rate "
+        "gyros"),
+    Key("attitude_gain", "number", None, REQUIRED, "K_theta, rad of engine per rad"),
+    Key("rate_gain", "number", "time", REQUIRED, "K_R"),
+    Key("compensation_num", "numbers", None, [1.0], "numerator of G_c(s), highest "
+        "power first"),
+    Key("compensation_den", "numbers", None, [1.0], "denominator of G_c(s)"),
+    Key("swivel_fraction", "number", None, 1.0, "thrust of the swiveling engines over "
+        "the total, in (0, 1]"),
+    Key("engine_damping", "number", "rotational_damping", 0.0, "B_e at the gimbal"),
+    Key("engine_spring", "number", "rotational_stiffness", 0.0, "K_e at the gimbal"),
+    Key("swivel_equation", "text", None, "eq23", "engine equation of the seed",
+        ("eq22", "eq23")),
+    Key("accept_unstable_compensation", "bool", None, False, "analyse an unstable G_c on "
+        "purpose"),
+), "autopilot and thrust-vector control (engines: the heaviest point mass aft of the "
+   "burning stage's gimbal)", subtables=(ACTUATOR,))
+
+FLIGHT_CONDITION = Table("flight_condition", True, (
+    Key("name", "text", None, Described("condition N"), "label, e.g. \"max q\""),
+    Key("time", "number", "time", REQUIRED, "s from lift-off, inside a burn"),
+    Key("velocity", "number", "velocity", REQUIRED, "> 0"),
+    Key("density", "number", "density", REQUIRED, "air density, > 0"),
+), "points of the trajectory for the in-flight analyses (the first is their default)")
+
+ANALYSIS = Table("analysis", False, (
+    Key("flight_times", "numbers", "time", [0.0], "flight configurations the report "
+        "shows modes of"),
+), "analysis settings: options of each analysis, overriding the package defaults",
+    subtables=tuple(options_table(c) for c in ANALYSIS_OPTIONS.values()))
+
+#: Tables a vehicle file may hold, in the order the reference lists them.
+TABLES: tuple[Table, ...] = (VEHICLE, MASS, JOINT, TANK, STAGE, LAUNCHER, LONGITUDINAL,
+                             CONTROL, FLIGHT_CONDITION, ANALYSIS)
+#: Tables of a campaign declared in the vehicle file, read by :mod:`loads.campaign`.
+CAMPAIGN_TABLES = ("campaign", "case", "grid")
+
+#: Station CSV columns: name, quantity kind, description.
+CSV_COLUMNS: tuple[tuple[str, str | None, str], ...] = (
+    ("x_fwd", "length", "forward station of the bay"),
+    ("x_aft", "length", "aft station of the bay (the next bay's x_fwd)"),
+    ("EI", "flexural_rigidity", "flexural rigidity, > 0"),
+    ("KAG", "force", "shear rigidity with the shear coefficient, > 0 (inf: shear-rigid)"),
+    ("EA", "force", "axial rigidity, > 0 (longitudinal model)"),
+    ("rhoA", "mass_per_length", "structural mass per length, > 0"),
+    ("rhoI", "rotary_inertia_per_length", "rotary inertia per length, >= 0"),
+    ("diameter", "length", "outer diameter, > 0 (aerodynamics, wind)"),
+    ("note", None, "optional text"),
+)
+
+
+def reference() -> str:
+    """The format as Markdown: one table per TOML table, then the CSV columns; units as
+    SI / US-ft / US-in labels."""
+    from loads.units import unit_system
+
+    systems = [unit_system(n) for n in ("SI", "US-ft", "US-in")]
+
+    def unit(kind: str | None) -> str:
+        return "-" if kind is None else " / ".join(s.label(kind) for s in systems)
+
+    def default(k: Key) -> str:
+        if k.required:
+            return "**required**"
+        if isinstance(k.default, Described):
+            return str(k.default)
+        return "none" if k.default is None else f"`{_toml(k.default)}`"
+
+    out = []
+    for t in _flat(TABLES):
+        out += [f"**`{t.header}`** {t.doc}" + (" (required)" if t.required else ""), "",
+                "| key | type | unit (SI / US-ft / US-in) | default | meaning |",
+                "|---|---|---|---|---|"]
+        for k in t.keys:
+            kind = k.type + (" (" + ", ".join(f'"{c}"' for c in k.choices) + ")"
+                             if k.choices else "")
+            out.append(f"| `{k.name}` | {kind} | {unit(k.unit)} | {default(k)} | {k.doc} |")
+        out.append("")
+    out += ["**Station CSV** (one row per bay, forward to aft, contiguous; `#` lines are "
+            "comments)", "", "| column | unit (SI / US-ft / US-in) | meaning |",
+            "|---|---|---|"]
+    out += [f"| `{c}` | {unit(k)} | {d} |" for c, k, d in CSV_COLUMNS]
+    return "\n".join(out) + "\n"
+
+
+def _flat(tables: tuple[Table, ...]) -> list[Table]:
+    out = []
+    for t in tables:
+        out.append(t)
+        for s in t.subtables:
+            out.append(Table(f"{t.name}.{s.name}" if "." not in s.name else s.name,
+                             s.array, s.keys, s.doc, (), s.required))
+    return out
+
+
+def _toml(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"'
+    if value is None:
+        return "none"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml(v) for v in value) + "]"
+    return repr(value)
