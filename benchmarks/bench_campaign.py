@@ -24,10 +24,20 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from loads.campaign import Campaign, make_case, run_campaign  # noqa: E402
+from loads.vehicle import Vehicle, default_vehicle  # noqa: E402
 
 
-def cases(n: int) -> Campaign:
-    """``n`` cases, alternating ground wind and release, speeds spread over 8-30 m/s."""
+def cases(n: int, vehicle: Vehicle | None = None) -> Campaign:
+    """``n`` cases of ``vehicle`` (default: the default vehicle), alternating ground wind
+    and release, speeds spread over 8-30 m/s.
+
+    Release cases: 10 free-free modes, one damping run and no constrained-mode starts,
+    as before the options reorganization. ``ReleaseOptions.zeta`` now runs the damped
+    case *beside* the undamped one (two transients), and ``zeta = 0`` the undamped one
+    only, so one damping is ``zeta = 0`` (the damping value does not change the cost of
+    the exact modal integration); ``constrained_modes`` now defaults to 3 (each start
+    adds a ground-wind solve), so the old case default 0 is passed.
+    """
     speeds = np.linspace(8.0, 30.0, max(n // 2, 1))
     out = []
     for i in range(n):
@@ -35,9 +45,10 @@ def cases(n: int) -> Campaign:
         if i % 2 == 0:
             out.append(make_case(f"gw {i} {u:.3f}", "ground-wind", speed=u, zeta=0.01))
         else:
-            out.append(make_case(f"rel {i} {u:.3f}", "release", speed=u, zeta=0.02,
-                                 n_modes=10))
-    return Campaign(f"bench {n}", tuple(out))
+            out.append(make_case(f"rel {i} {u:.3f}", "release", speed=u, zeta=0.0,
+                                 n_modes=10, constrained_modes=0))
+    return Campaign(f"bench {n}", tuple(out),
+                    default_vehicle() if vehicle is None else vehicle)
 
 
 def timed(campaign: Campaign, **kw) -> tuple[float, list[str]]:
@@ -46,7 +57,7 @@ def timed(campaign: Campaign, **kw) -> tuple[float, list[str]]:
         res = run_campaign(campaign, store, progress=False, **kw)
         dt = time.perf_counter() - t0
     assert not res.failed and len(res.computed) == len(campaign.cases)
-    return dt, [json.dumps(r["result"], sort_keys=True) for r in res.records]
+    return dt, [json.dumps(r.output.as_dict(), sort_keys=True) for r in res.records]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -55,7 +66,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--growth", type=int, nargs="*", default=[50, 200, 800])
     args = p.parse_args(argv)
 
-    c = cases(args.cases)
+    vehicle = default_vehicle()
+    c = cases(args.cases, vehicle)
     print(f"{args.cases} cases ({args.cases // 2} ground-wind, {args.cases - args.cases // 2} "
           "release) of the default vehicle, empty store each run")
     t_serial, ref = timed(c)
@@ -80,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{'cases':>6} {'time (s)':>9} {'ms/case':>8}")
         base = None
         for n in args.growth:
-            t, _ = timed(cases(n), workers=2)
+            t, _ = timed(cases(n, vehicle), workers=2)
             base = base or t / n
             print(f"{n:6d} {t:9.2f} {1e3 * t / n:8.1f}   ({t / n / base:.2f}x the first's "
                   "cost per case)")

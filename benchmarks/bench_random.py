@@ -23,8 +23,9 @@ import time
 import numpy as np
 
 from loads.analyses.ground_wind import analyse
-from loads.response.random_response import frequency_grid, modal_covariance
 from loads.environment.spectra import GustSpectrum, InputPSD
+from loads.environment.wind import WindProfile
+from loads.response.random_response import frequency_grid, modal_covariance
 from loads.vehicle import default_vehicle
 
 N_MODES, N_STATIONS, ZETA = 30, 200, 0.01
@@ -37,7 +38,10 @@ def problem() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, InputPSD]
     v = default_vehicle()
     cfg = v.configuration("launcher")
     modes = cfg.modes(N_MODES)
-    res = analyse(cfg, modes, v.launcher.x, v.launcher.height)  # type: ignore[union-attr]
+    # the seed's uniform 60 mph wind (Fig. 17), the old default profile of ``analyse``
+    wind = WindProfile.uniform(v.units.seed_wind_speed)
+    res = analyse(cfg, modes, v.launcher.x, v.launcher.height,  # type: ignore[union-attr]
+                  wind, v.units)
     x = np.linspace(modes.x[0], modes.x[-1], N_STATIONS)
     R = np.column_stack([np.interp(x, modes.x, modes.deflection[:, n])
                          for n in range(modes.n)])

@@ -1,8 +1,8 @@
 """Benchmark: shock response spectrum of 10^6 samples at 200 frequencies.
 
-Ours (:func:`loads.shock.srs`: one ramp-invariant ``lfilter`` per frequency plus the
-closed-form true peak between samples and after the record) side by side, in one run,
-with
+Ours (:func:`loads.response.shock_spectra.srs`: one ramp-invariant ``lfilter`` per
+frequency plus the closed-form true peak between samples and after the record) side by
+side, in one run, with
 
 - the plain loop a user would write: Smallwood's absolute-acceleration filter
   (REFERENCES.md) through ``scipy.signal.lfilter`` per frequency, largest |sample|;

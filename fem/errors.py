@@ -5,18 +5,29 @@ from __future__ import annotations
 from typing import Any
 
 
+class _Missing:
+    def __repr__(self) -> str:
+        return "missing"
+
+
+#: The value of an :class:`InputError` about something absent (``"x: is required"``).
+MISSING: Any = _Missing()
+
+
 class InputError(ValueError):
     """A parameter failed validation.
 
     The message names the field, shows the offending value and says what was expected,
-    so that a user can fix the input without reading the source.
+    so that a user can fix the input without reading the source (with ``value``
+    :data:`MISSING`, the message is ``"field: expected"``).
     """
 
     def __init__(self, field: str, value: Any, expected: str) -> None:
         self.field = field
         self.value = value
         self.expected = expected
-        super().__init__(f"{field} = {_short(value)}: {expected}")
+        shown = "" if value is MISSING else f" = {_short(value)}"
+        super().__init__(f"{field}{shown}: {expected}")
 
 
 class ModelError(ValueError):

@@ -11,15 +11,20 @@ from scipy.linalg import solve_continuous_lyapunov
 
 from beams import StickModel
 from fem.errors import InputError
-from loads.flight.actuator import Actuator, RateDamping
-from loads.flight.model import ControlSystem, build, flight_model, read_control
-from loads.flight.response import discrete_gust, gust_response, random_gust_loads
-from loads.flight.stability import stability
-from loads.gust import FlightCondition
+from loads.environment.gusts import discrete_gust
 from loads.environment.spectra import GustSpectrum
-from loads.vehicle import default_vehicle, default_vehicle_path
+from loads.flight.actuator import RateDamping
+from loads.flight.model import build, flight_model
+from loads.flight.response import gust_response, random_gust_loads
+from loads.flight.stability import stability
+from loads.vehicle import Actuator, ControlSystem, default_vehicle, load_vehicle
+from tests.conftest import vehicle_copy
 
-COND = FlightCondition()  # the default max-q condition: t = 60 s, 350 m/s, 0.44 kg/m^3
+DEFAULT = default_vehicle()
+COND = DEFAULT.flight_condition()  # the default vehicle's max q: t = 60 s, 350 m/s, 0.44
+CONTROL = DEFAULT.control  # the default vehicle's autopilot and actuator
+#: The default vehicle's discrete gust: 1-cosine, 9 m/s over 60 m.
+GUST = ("1-cosine", 9.0, 60.0)
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +84,7 @@ def stiff_rigid_vehicle(Kt=1.5, KR=0.8):
     model = StickModel(stations=st, EI=1e15, KAG=1e15, rhoA=2500.0, rhoI=50.0,
                        diameter=[1.0, 2.3, 3.0], elements_per_bay=3)
     model = model.add_mass(28.6, 1.0, 0.1, "engine")
-    act = Actuator(loop_gain=1e4, valve_delay=0.0, stiffness=1e9, fluid_volume=0.0)
+    act = Actuator(loop_gain=1e4, valve_delay=0.0, stiffness=1e9, area_arm=0.005)
     ctrl = ControlSystem(gyro_station=10.0, attitude_gain=Kt, rate_gain=KR,
                          compensation=((1.0,), (1.0,)), actuator=act,
                          engine_damping=2 * 0.7 * np.sqrt(1e9 * 0.74))
@@ -183,7 +188,7 @@ def test_state_space_response_matches_direct_integration(fm):
 
 def test_mode_acceleration_converges_to_mode_displacement_with_many_modes(vehicle):
     m = flight_model(vehicle, n_modes=40)
-    r = gust_response(m, duration=1.0, dt=0.002)
+    r = gust_response(m, *GUST, duration=1.0, dt=0.002)
     x = 19.5  # stage-1 intertank, between the concentrated engine loads and the CG
     ma, md = r.at(x), r.at(x, "moment_displacement")
     peak = np.abs(ma).max()
@@ -241,7 +246,7 @@ def test_default_design_is_stable_and_margins_are_reported(fm):
 
 def test_eq22_and_eq23_differ_only_in_the_engine_row(vehicle):
     a = flight_model(vehicle, n_modes=5)
-    b = flight_model(vehicle, control=replace(ControlSystem(), swivel_equation="eq22"),
+    b = flight_model(vehicle, control=replace(CONTROL, swivel_equation="eq22"),
                      n_modes=5)
     np.testing.assert_array_equal(a.mass_matrix[:-1], b.mass_matrix[:-1])
     assert np.all(b.mass_matrix[-1, :-1] == 0) and np.any(a.mass_matrix[-1, :-1] != 0)
@@ -259,37 +264,44 @@ def test_rate_damping_describing_band():
         assert np.sign(beq) == sign
 
 
-def test_default_control_table_reads_back_as_the_defaults(tmp_path):
-    assert read_control(default_vehicle_path()) == ControlSystem()
-    p = tmp_path / "v.toml"
-    p.write_text("[control]\nattitude_gain = 2.0\nbogus = 1\n")
+def test_control_table_reads_back_and_refuses_unknown_keys(tmp_path):
+    c = CONTROL
+    assert (c.gyro_station, c.attitude_gain, c.rate_gain, c.engine_damping) == \
+        (15.0, 1.5, 0.8, 1.8e5)
+    np.testing.assert_allclose(c.compensation[1], (1 / 15**2, 2 * 0.5 / 15, 1.0), rtol=1e-15)
+    a = c.actuator
+    assert (a.loop_gain, a.valve_delay, a.stiffness, a.area_arm, a.fluid_volume,
+            a.bulk_modulus) == (30.0, 0.005, 1.0e8, 0.005, 1.0e-3, 1.4e9)
+    p = vehicle_copy(tmp_path, lambda t: t.replace("rate_gain = 0.8", "rate_gain = 0.8\nbogus = 1"))
     with pytest.raises(InputError, match="bogus"):
-        read_control(p)
+        load_vehicle(p)
 
 
 def test_bad_input(vehicle):
     unstable = ((1.0,), (1.0, -2.0))  # pole at +2
     with pytest.raises(InputError, match="compensation"):
-        ControlSystem(compensation=unstable)
-    c = ControlSystem(compensation=((1.0,), (0.1, -1.0)),  # pole at +10, on purpose
-                      accept_unstable_compensation=True)
+        replace(CONTROL, compensation=unstable)
+    c = replace(CONTROL, compensation=((1.0,), (0.1, -1.0)),  # pole at +10, on purpose
+                accept_unstable_compensation=True)
     tab = stability(flight_model(vehicle, control=c, n_modes=1))
     assert tab.compensation_unstable and not tab.stable
-    assert "WARNING" in tab.text()
+    assert "WARNING" in tab.text()  # the stability table's own text
     with pytest.raises(InputError, match="gyro_station"):
-        flight_model(vehicle, control=ControlSystem(gyro_station=45.0), n_modes=1)
+        flight_model(vehicle, control=replace(CONTROL, gyro_station=45.0), n_modes=1)
     bare = StickModel(stations=[0.0, 30.0], EI=1e10, KAG=1e10, rhoA=100.0, rhoI=1.0)
     bare = bare.add_mass(28.6, 100.0, 1.0)
     with pytest.raises(InputError, match="aerodynamic data"):
-        build(bare, 1e6, 27.8, COND, ControlSystem(gyro_station=10.0), n_modes=1)
+        build(bare, 1e6, 27.8, COND, replace(CONTROL, gyro_station=10.0), n_modes=1)
     with pytest.raises(InputError, match="gimbal"):
-        build(bare.add_mass(10.0, 1.0), 1e6, 29.5, COND, ControlSystem(gyro_station=10.0))
+        build(bare.add_mass(10.0, 1.0), 1e6, 29.5, COND, replace(CONTROL, gyro_station=10.0))
     with pytest.raises(InputError, match="compensation"):
-        ControlSystem(compensation=((1.0, 0.0, 0.0), (1.0, 1.0)))  # improper
+        replace(CONTROL, compensation=((1.0, 0.0, 0.0), (1.0, 1.0)))  # improper
     with pytest.raises(InputError, match="shape"):
         discrete_gust("square", 9.0, 60.0, 350.0, np.zeros(3))
-    with pytest.raises(InputError):
-        Actuator(loop_gain=-1.0)
+    with pytest.raises(InputError, match="loop_gain"):
+        replace(CONTROL.actuator, loop_gain=-1.0)
+    with pytest.raises(InputError, match="bulk_modulus"):
+        Actuator(loop_gain=30.0, stiffness=1e8, area_arm=0.005, fluid_volume=1e-3)
 
 
 def test_cli_flight_json_and_files(tmp_path, capsys, fm):
@@ -313,12 +325,12 @@ def test_negative_hydraulic_damping_gives_a_limit_cycle_near_first_bending(vehic
     # mode), with 5 modes and 4 s to keep it fast.
     from loads.flight.response import limit_cycle
 
-    act = Actuator(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
-    m = flight_model(vehicle, control=ControlSystem(actuator=act, engine_damping=9e4),
+    act = replace(CONTROL.actuator, loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
+    m = flight_model(vehicle, control=replace(CONTROL, actuator=act, engine_damping=9e4),
                      n_modes=5)
     t = np.arange(0.0, 4.0, 0.002)
     ag = discrete_gust("1-cosine", 9.0, 60.0, m.condition.velocity, t)
-    lin = gust_response(m, duration=4.0)
+    lin = gust_response(m, *GUST, duration=4.0, dt=0.002)
     law = RateDamping(9e4, rate=0.5 * np.abs(lin.delta_rate).max(), recovery=0.2)
     lc = limit_cycle(m, law, ag, t)
     # seed sec. 4.1: "near the first bending frequency"; 10 % band

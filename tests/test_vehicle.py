@@ -1,6 +1,5 @@
 """Vehicle files, the default vehicle and its configurations."""
 
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -8,7 +7,8 @@ import pytest
 
 from beams.slosh import cylindrical_tank_slosh
 from fem import InputError
-from loads.vehicle import default_vehicle, default_vehicle_path, load_vehicle
+from loads.vehicle import default_vehicle, load_vehicle
+from tests.conftest import vehicle_copy
 
 
 @pytest.fixture(scope="module")
@@ -76,14 +76,12 @@ def test_configuration_bad_inputs(vehicle):
 
 
 def _copy(tmp_path: Path) -> Path:
-    src = default_vehicle_path()
-    for f in (src, src.parent / "default_stations.csv"):
-        shutil.copy(f, tmp_path / f.name)
-    return tmp_path / src.name
+    return vehicle_copy(tmp_path)
 
 
 def test_copied_vehicle_files_load_identically(tmp_path, vehicle):
     copy = load_vehicle(_copy(tmp_path))
+    assert copy == vehicle and copy.digest() == vehicle.digest()
     assert np.array_equal(copy.table.EI, vehicle.table.EI)
     assert copy.configuration("flight", 0.0).mass == vehicle.configuration("flight", 0.0).mass
 
@@ -91,12 +89,15 @@ def test_copied_vehicle_files_load_identically(tmp_path, vehicle):
 @pytest.mark.parametrize(
     "old, new, match",
     [
-        ("radius = 1.45           # inner radius (m)", "radius = -1.45", r"tank\[0\]\.radius"),
+        ("radius = 1.45           # inner radius (m)", "radius = -1.45",
+         r'v.toml \[\[tank\]\] #1 "stage-2 fuel \(RP-1\)" radius = -1.45: must be finite and > 0'),
         ("propellant_mass = 6150.0", "propellant_mass = 61500.0", "capacity"),
-        ("stiffness = 2.0e10", "stiffness = 0.0", r"joint\[0\]\.stiffness"),
-        ("x = 1.9 ", "x = 31.9 ", r"mass\[0\]\.x"),
-        ("thrust = 1.44e6", "thrust = \"big\"", r"stage\[0\]\.thrust"),
-        ("[vehicle]", "[vehicl]", r"\[vehicle\]"),
+        ("stiffness = 2.0e10", "stiffness = 0.0",
+         r'\[\[joint\]\] #1 "stage separation plane" stiffness = 0.0'),
+        ("x = 1.9 ", "x = 31.9 ", r'\[\[mass\]\] #1 "re-entry vehicle internals" x = 31.9'),
+        ("thrust = 1.44e6", "thrust = \"big\"",
+         r"\[\[stage\]\] #1 \"stage 1\" thrust = 'big': must be a number, not text"),
+        ("[vehicle]", "[vehicl]", r"\[vehicl\].*unknown table; did you mean \[vehicle\]"),
     ],
 )
 def test_bad_vehicle_files_name_the_key(tmp_path, old, new, match):
@@ -111,8 +112,9 @@ def test_bad_vehicle_files_name_the_key(tmp_path, old, new, match):
 @pytest.mark.parametrize(
     "old, new, match",
     [
-        ("5.000,6.500,", "5.000,6.400,", "row 5 x_fwd"),  # gap between bays 4 and 5
-        ("0.000,1.500,1.6965e+08", "0.000,1.500,abc", "row 1 column EI"),
+        # gap between bays 4 and 5 (file lines 10 and 11)
+        ("5.000,6.500,", "5.000,6.400,", "default_stations.csv line 11 x_fwd = 6.5: leaves a gap"),
+        ("0.000,1.500,1.6965e+08", "0.000,1.500,abc", "default_stations.csv line 7 EI = 'abc'"),
     ],
 )
 def test_bad_station_tables_name_row_and_column(tmp_path, old, new, match):

@@ -18,7 +18,7 @@ def main() -> int:
     parts, summary = [], []
     for module in CASES:
         t0 = time.perf_counter()
-        section = module.run(fast=False)
+        section = module.run(fast=False, figures=root / "figures")
         dt = time.perf_counter() - t0
         print(f"{'PASS' if section.passed else 'FAIL'}  {section.title}  ({dt:.1f} s)")
         parts.append(section.markdown(root))

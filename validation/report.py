@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-FIGURES = Path(__file__).parent / "figures"
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -39,14 +42,21 @@ class Check:
 
 @dataclass(frozen=True)
 class Section:
-    """A validation case: prose, tables, figures and the checks that decide it."""
+    """A validation case: prose, tables, figures and the checks that decide it.
+
+    ``figures`` are the files written by :func:`save`; the ``None`` it returns when the
+    case was run without a figure folder are dropped."""
 
     title: str
     text: str
     checks: tuple[Check, ...] = ()
     tables: tuple[str, ...] = ()
-    figures: tuple[Path, ...] = ()
+    figures: tuple[Path | None, ...] = ()
     notes: tuple[str, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "figures",
+                           tuple(Path(f) for f in self.figures if f is not None))
 
     @property
     def passed(self) -> bool:
@@ -60,7 +70,7 @@ class Section:
         if self.checks:
             out += [checks_table(self.checks), ""]
         for f in self.figures:
-            out += [f"![{f.stem}]({f.relative_to(root).as_posix()})", ""]
+            out += [f"![{f.stem}]({Path(os.path.relpath(f, root)).as_posix()})", ""]
         out += [n + "\n" for n in self.notes]
         return "\n".join(out)
 
@@ -81,12 +91,13 @@ def markdown_table(rows: Sequence[Sequence[object]]) -> str:
     return "\n".join(lines)
 
 
-def save(fig, name: str) -> Path:
-    """Save a matplotlib figure under validation/figures and close it."""
-    import matplotlib.pyplot as plt
-
-    FIGURES.mkdir(exist_ok=True)
-    path = FIGURES / f"{name}.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+def save(fig: Figure, name: str, folder: Path | None, dpi: int = 110) -> Path | None:
+    """Write ``fig`` as ``folder/name.png`` (the folder is made) and return the path; with
+    ``folder`` None write nothing and return None (a :class:`Section` drops it)."""
+    if folder is None:
+        return None
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.png"
+    fig.savefig(path, dpi=dpi)
     return path

@@ -18,9 +18,9 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from fem.errors import InputError
+from fem.errors import MISSING, InputError
 from loads.environment.flight_condition import FlightCondition
-from loads.options import did_you_mean, nearest, options_class
+from loads.options import Options, did_you_mean, nearest, options_class
 from loads.units import unit_system
 from loads.vehicle import schema
 from loads.vehicle.control import Actuator, ControlSystem
@@ -72,10 +72,11 @@ def load_vehicle(path: str | Path) -> Vehicle:
     def items(key: str, spec: schema.Table, make: Callable[..., T]) -> tuple[T, ...]:
         out = []
         for i, raw in enumerate(doc.get(key, [])):
-            kw = r.keys(raw, spec, item_label(key, i, str(raw.get("name", ""))))
+            label = str(raw.get("name", f"stage {raw.get('number')}" if key == "stage" else ""))
+            kw = r.keys(raw, spec, item_label(key, i, label))
             if "name" in kw and kw["name"] is None:
                 kw["name"] = f"{key} {i + 1}" if key != "flight_condition" else ""
-            out.append(r.build(item_label(key, i, kw.get("name", "")), make, **kw))
+            out.append(r.build(item_label(key, i, label), make, **kw))
         return tuple(out)
 
     launcher = None
@@ -88,24 +89,40 @@ def load_vehicle(path: str | Path) -> Vehicle:
         kw["damping"] = tuple(kw["damping"])
         longitudinal = r.build("[longitudinal]", Longitudinal, **kw)
     analysis = r.keys(doc.get("analysis", {}), schema.ANALYSIS, "[analysis]")
-    settings = tuple(r.build(f"[analysis.{name}]", options_class(name), **value)
+    settings = tuple(r.build(f"[analysis.{name}]", _options(name), **value)
                      for name, value in analysis.items() if name != "flight_times")
+    parts = dict(stages=items("stage", schema.STAGE, Stage),
+                 masses=items("mass", schema.MASS, PointItem),
+                 joints=items("joint", schema.JOINT, JointItem),
+                 tanks=items("tank", schema.TANK, Tank),
+                 flight_conditions=items("flight_condition", schema.FLIGHT_CONDITION,
+                                         FlightCondition),
+                 control=_control(r, doc.get("control")))
     try:
         vehicle = Vehicle(
             name=head["name"] or path.stem, table=table, units=units,
-            stages=items("stage", schema.STAGE, Stage),
             elements_per_bay=head["elements_per_bay"], gravity=head["gravity"],
-            masses=items("mass", schema.MASS, PointItem),
-            joints=items("joint", schema.JOINT, JointItem),
-            tanks=items("tank", schema.TANK, Tank), launcher=launcher,
-            longitudinal=longitudinal, control=_control(r, doc.get("control")),
-            flight_conditions=items("flight_condition", schema.FLIGHT_CONDITION,
-                                    FlightCondition),
+            launcher=launcher, longitudinal=longitudinal,
             flight_times=tuple(analysis["flight_times"]), settings=settings,
-            source=Source(path, text, csv_path, csv_text))
+            source=Source(path, text, csv_path, csv_text), **parts)
     except InputError as err:
         raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
     return vehicle
+
+
+def _options(name: str) -> Callable[..., Options]:
+    """The options class of ``[analysis.<name>]``, its errors named by key alone (the
+    reader names the table)."""
+    cls = options_class(name)
+
+    def make(**kw: Any) -> Options:
+        try:
+            return cls(**kw)
+        except InputError as err:
+            key = err.field.removeprefix(f"{cls.analysis} option ")
+            raise InputError(key, err.value, err.expected) from None
+
+    return make
 
 
 def _control(r: _Reader, raw: dict | None) -> ControlSystem | None:
@@ -242,7 +259,7 @@ class _Reader:
                                  f"must be a table, written {spec.header}")
         for spec in specs:
             if spec.required and spec.name not in doc:
-                raise InputError(f"{self.file} {spec.header}", None, "is required")
+                raise InputError(f"{self.file} {spec.header}", MISSING, "is required")
 
     def keys(self, raw: dict, spec: schema.Table, where: str, fill: bool = True
              ) -> dict[str, Any]:
@@ -267,11 +284,11 @@ class _Reader:
         for k in spec.keys if fill else ():
             if k.name not in out:
                 if k.required:
-                    raise InputError(f"{self.file} {where} {k.name}", None, "is required")
+                    raise InputError(f"{self.file} {where} {k.name}", MISSING, "is required")
                 out[k.name] = None if isinstance(k.default, schema.Described) else k.default
         for name, s in subs.items():
             if s.required and name not in out:
-                raise InputError(f"{self.file} [{spec.name}.{name}]", None, "is required")
+                raise InputError(f"{self.file} [{spec.name}.{name}]", MISSING, "is required")
         return out
 
     def value(self, value: Any, key: schema.Key, where: str) -> Any:
@@ -309,13 +326,9 @@ class _Reader:
         try:
             return make(*args, **kw)
         except InputError as err:
-            field = err.field
-            prefix = f"{self.file} {where}"
-            if not field.startswith("["):
-                field = f"{prefix} {field}" if field not in where else prefix
-            else:
-                field = f"{self.file} {field}"
-            raise InputError(field, err.value, err.expected) from None
+            # a part's own key ("radius") gets its place; a cross-check names it already
+            field = err.field if err.field.startswith("[") else f"{where} {err.field}"
+            raise InputError(f"{self.file} {field}", err.value, err.expected) from None
 
 
 def _kind(value: Any) -> str:
@@ -323,11 +336,19 @@ def _kind(value: Any) -> str:
             list: "a list", dict: "a table"}.get(type(value), type(value).__name__)
 
 
+class _Shown(str):
+    """A description shown as it is in an error (no quotes)."""
+
+    def __repr__(self) -> str:
+        return str(self)
+
+
 def _brief(value: Any) -> Any:
     if isinstance(value, dict):
-        return "{" + ", ".join(list(value)[:4]) + ("..." if len(value) > 4 else "") + "}"
+        return _Shown("{" + ", ".join(list(value)[:4]) + (", ..." if len(value) > 4 else "")
+                      + "}")
     if isinstance(value, list) and value and isinstance(value[0], dict):
-        return f"{len(value)} table(s)"
+        return _Shown(f"{len(value)} table(s)")
     return value
 
 

@@ -1,5 +1,8 @@
-"""Validation cases, in report order. Each module has ``run(fast: bool) -> Section``;
-``fast=True`` is the cheap version that the test suite runs."""
+"""Validation cases, in report order. Each module has
+``run(fast: bool = False, figures: Path | None = None) -> Section``; ``fast=True`` is the
+cheap version that the test suite runs. A case writes its figures into the folder
+``figures`` (``python -m validation`` passes validation/figures) and none when it is
+None, so that running the cases writes no file."""
 
 from validation.cases import (
     axial_loads,

@@ -4,8 +4,10 @@ approximation of the thrust gets wrong."""
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
+from pathlib import Path
+
 import numpy as np
+from matplotlib.figure import Figure
 from scipy import linalg
 
 from beams import StickModel
@@ -74,9 +76,9 @@ def symmetric_approximation(tau: float, n: int) -> tuple[int, float, float]:
     return len(neg), float(lam[0]), float(lam[lam > 0][0])
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     n = 40 if fast else 80
-    checks, figures = [], []
+    checks, saved = [], []
     # --- heavy column -------------------------------------------------------------
     w_cr = greenhill_critical_weight(L, EI)
     g_cr = w_cr / (RHOA * L)
@@ -203,7 +205,8 @@ def run(fast: bool = False) -> Section:
             )
         )
         curves.append((fe, ref))
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+    fig = Figure(figsize=(11, 4))
+    a1, a2 = fig.subplots(1, 2)
     a1.plot(fractions, np.array(f1_ref) / (2 * np.pi), "k-", label="spectral reference")
     a1.plot(fractions, np.array(f1_fe) / (2 * np.pi), "o", label=f"FE, {n} elements")
     a1.set_xlabel("weight / Greenhill critical weight")
@@ -226,7 +229,7 @@ def run(fast: bool = False) -> Section:
     a2.legend(fontsize=8)
     a2.grid(alpha=0.3)
     fig.tight_layout()
-    figures.append(save(fig, "axial_heavy_column_beal"))
+    saved.append(save(fig, "axial_heavy_column_beal", figures))
     text = f"""
 **Heavy standing cantilever.** A uniform Euler-Bernoulli column clamped at its base and
 free at its top, loaded by its own weight: the compression grows linearly from the top.
@@ -260,5 +263,5 @@ symmetric form is exact.)
         text,
         tuple(checks),
         (markdown_table(rows), markdown_table(beal_rows)),
-        tuple(figures),
+        tuple(saved),
     )

@@ -4,19 +4,31 @@ limit cycle from negative hydraulic damping (Fig. 12's moment ratio)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+from pathlib import Path
+
 import numpy as np
+from matplotlib.figure import Figure
 
-from loads.flight.actuator import Actuator, RateDamping
-from loads.flight.model import ControlSystem, flight_model
-from loads.flight.response import discrete_gust, gust_response, limit_cycle, random_gust_loads
+from loads.environment.gusts import discrete_gust
+from loads.environment.spectra import GustSpectrum
+from loads.flight.actuator import RateDamping
+from loads.flight.model import FlightModel, flight_model
+from loads.flight.response import gust_response, limit_cycle, random_gust_loads
 from loads.flight.stability import stability
-from loads.vehicle import default_vehicle
-from validation.report import FIGURES, Check, Section, markdown_table
+from loads.vehicle import Vehicle, default_vehicle
+from validation.report import Check, Section, markdown_table, save
 
+#: The discrete gust (the default vehicle's [analysis.flight]: 9 m/s, 60 m 1-cosine) and
+#: the output step of its time responses (1/79 of the first bending period at max q).
+GUST_SHAPE, GUST_AMPLITUDE, GUST_LENGTH, GUST_DT = "1-cosine", 9.0, 60.0, 0.002
+#: Continuous turbulence: Dryden, sigma 3 m/s, L 533.4 m (1750 ft).
+TURBULENCE = GustSpectrum("dryden", sigma=3.0, scale_length=533.4)
 #: Limit-cycle example: a softer servo (engine resonance on the actuator near the first
 #: bending mode, as in the seed's case) whose linear design is stable, with the damping
 #: law of loads.flight.actuator.RateDamping (threshold at half the gust's peak engine rate).
-LC_ACTUATOR = Actuator(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
+#: The default vehicle's [control.actuator] with these values replaced:
+LC_ACTUATOR = dict(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
 LC_DAMPING = 9.0e4
 LC_RECOVERY = 0.2
 #: Stations of the moment table (m): equipment bay, separation plane, gyro, stage-1
@@ -24,15 +36,12 @@ LC_RECOVERY = 0.2
 STATIONS = (4.25, 11.0, 15.0, 19.5, 25.0)
 
 
-def run(fast: bool = False) -> Section:
-    import matplotlib
-
-    matplotlib.use("Agg")
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     vehicle = default_vehicle()
     fm = flight_model(vehicle, n_modes=10, stations=STATIONS)
     tab = stability(fm)
-    gust = gust_response(fm)
-    rnd = random_gust_loads(fm)
+    gust = _gust(fm)
+    rnd = random_gust_loads(fm, TURBULENCE)
     checks = [_rigid_check(fm), Check(
         "closed loop stable: min over poles of -Re s (1/s)",
         float(-max(p.s.real for p in tab.poles)), 0.0, 0.0,
@@ -44,7 +53,7 @@ def run(fast: bool = False) -> Section:
                         "6 dB: the usual minimum gain margin of a gain-stabilized mode",
                         kind="min"))
     notes = []
-    figs = [_gust_figure(fm, gust)]
+    figs = [save(_gust_figure(gust), "flight_gust", figures)]
     rows = [["station x (m)", "peak M_T (kN m)", "peak M_R", "peak M_F", "rms, Dryden 3 m/s"]]
     for x in STATIONS:
         rows.append([f"{x:g}", f"{np.abs(gust.at(x)).max() / 1e3:.1f}",
@@ -58,7 +67,7 @@ def run(fast: bool = False) -> Section:
         lc, lc_checks, lc_table, lc_fig = _limit_cycle(vehicle)
         checks += lc_checks
         tables.append(lc_table)
-        figs.append(lc_fig)
+        figs.append(save(lc_fig, "flight_limit_cycle", figures))
         notes.append(f"Limit cycle: {lc.frequency_hz:.2f} Hz against the first bending "
                      f"mode at {lc.first_bending_hz:.2f} Hz; engine-rate amplitude "
                      f"{lc.rate_amplitude:.4f} rad/s (negative equivalent damping between "
@@ -83,6 +92,11 @@ triangular-gust example (M_F < 5 % of M_R), where the gust was long.
 """
     return Section("In-flight coupled dynamics and gust loads (seed secs. 3-4, Figs. 10-14)",
                    text, tuple(checks), tuple(tables), tuple(figs), tuple(notes))
+
+
+def _gust(fm: FlightModel, duration: float = 4.0):
+    """Closed-loop response to the discrete gust (GUST_*), ``duration`` s."""
+    return gust_response(fm, GUST_SHAPE, GUST_AMPLITUDE, GUST_LENGTH, duration, GUST_DT)
 
 
 def _rigid_check(fm) -> Check:
@@ -112,7 +126,7 @@ def _axial_check(vehicle) -> Check:
 
 
 def _rms_convergence_check(vehicle, rnd) -> Check:
-    fine = random_gust_loads(flight_model(vehicle, n_modes=20, stations=STATIONS))
+    fine = random_gust_loads(flight_model(vehicle, n_modes=20, stations=STATIONS), TURBULENCE)
     return Check("peak rms gust moment (Dryden), 10 modes / 20 modes",
                  float(rnd.rms_moment.max() / fine.rms_moment.max()), 1.0, 1e-2,
                  "integrated up to the highest mode kept (loads.flight.response): the "
@@ -121,7 +135,7 @@ def _rms_convergence_check(vehicle, rnd) -> Check:
 
 def _ma_md_check(vehicle) -> Check:
     m = flight_model(vehicle, n_modes=40)
-    r = gust_response(m, duration=1.0)
+    r = _gust(m, duration=1.0)
     x = 19.5
     ma, md = r.at(x), r.at(x, "moment_displacement")
     return Check("gust moment at x = 19.5 m, 40 modes: max abs(M_MA - M_MD) / max abs(M_MA)",
@@ -131,12 +145,15 @@ def _ma_md_check(vehicle) -> Check:
                  kind="abs")
 
 
-def _limit_cycle(vehicle):
-    ctrl = ControlSystem(actuator=LC_ACTUATOR, engine_damping=LC_DAMPING)
+def _limit_cycle(vehicle: Vehicle):
+    base = vehicle.control
+    assert base is not None  # the default vehicle has its [control]
+    ctrl = replace(base, actuator=replace(base.actuator, **LC_ACTUATOR),
+                   engine_damping=LC_DAMPING)
     fm = flight_model(vehicle, control=ctrl, n_modes=10)
-    t = np.arange(0.0, 8.0, 0.002)
-    ag = discrete_gust("1-cosine", 9.0, 60.0, fm.condition.velocity, t)
-    lin = gust_response(fm, duration=8.0)
+    t = np.arange(0.0, 8.0, GUST_DT)
+    ag = discrete_gust(GUST_SHAPE, GUST_AMPLITUDE, GUST_LENGTH, fm.condition.velocity, t)
+    lin = _gust(fm, duration=8.0)
     law = RateDamping(LC_DAMPING, rate=0.5 * float(np.abs(lin.delta_rate).max()),
                       recovery=LC_RECOVERY)
     lc = limit_cycle(fm, law, ag, t)
@@ -177,10 +194,9 @@ def _margin_table(tab) -> str:
     return markdown_table(rows)
 
 
-def _gust_figure(fm, g):
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(2, 1, figsize=(6.4, 5.4), sharex=True)
+def _gust_figure(g) -> Figure:
+    fig = Figure(figsize=(6.4, 5.4))
+    ax = fig.subplots(2, 1, sharex=True)
     ax[0].plot(g.t, np.degrees(g.alpha_g), label="alpha_g")
     ax[0].plot(g.t, np.degrees(g.alpha_T), label="alpha_T")
     ax[0].plot(g.t, np.degrees(g.delta), label="delta")
@@ -197,16 +213,12 @@ def _gust_figure(fm, g):
         a.grid(alpha=0.3)
     fig.suptitle("1-cosine gust at max q (cf. seed Figs. 13-14)", fontsize=9)
     fig.tight_layout()
-    path = FIGURES / "flight_gust.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig
 
 
-def _lc_figure(lc, L):
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(2, 1, figsize=(6.4, 5.4))
+def _lc_figure(lc, L) -> Figure:
+    fig = Figure(figsize=(6.4, 5.4))
+    ax = fig.subplots(2, 1)
     ax[0].plot(lc.t, lc.delta_rate)
     ax[0].set_xlabel("t (s)")
     ax[0].set_ylabel("engine rate (rad/s)")
@@ -218,7 +230,4 @@ def _lc_figure(lc, L):
     fig.suptitle(f"limit cycle {lc.frequency_hz:.2f} Hz (first bending "
                  f"{lc.first_bending_hz:.2f} Hz; cf. seed Fig. 12)", fontsize=9)
     fig.tight_layout()
-    path = FIGURES / "flight_limit_cycle.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig

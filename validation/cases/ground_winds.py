@@ -5,23 +5,24 @@ time-domain check of the full double-sum integration."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 from matplotlib.ticker import NullFormatter
 
 from fem.transient import solve_modal
 from loads.analyses.ground_wind import analyse, resultant_vs_speed
-from loads.gust import FlightCondition, response_of_modes
+from loads.environment.spectra import GustSpectrum, InputPSD, StrouhalSpectrum, white_noise
+from loads.environment.wind import WindProfile
+from loads.response.open_loop_gust import open_loop_gust
 from loads.response.random_response import (
     modal_covariance,
     response_psd,
     sample_history,
     transfer,
 )
-from loads.environment.spectra import GustSpectrum, InputPSD, StrouhalSpectrum, white_noise
 from loads.vehicle import default_vehicle
-from loads.environment.wind import SEED_WIND_SPEED, WindProfile
 from validation.report import Check, Section, markdown_table, save
 
 # A three-mode test system: modes 1 and 2 12% apart, so their cross terms matter at
@@ -115,17 +116,17 @@ def two_mode_white(zeta: float, separation: float) -> tuple[float, float, float]
 
 def gust_table() -> tuple[list[list[str]], Check]:
     """rms bending moment of the free-free default vehicle at t = 60 s in a random gust
-    (loads.gust defaults: 350 m/s, 0.44 kg/m^3, sigma_w 3 m/s), four variants."""
+    (its max-q flight condition: 350 m/s, 0.44 kg/m^3; sigma_w 3 m/s), four variants."""
     v = default_vehicle()
-    cfg = v.configuration("flight", 60.0)
+    cond = v.flight_condition()
+    cfg = v.configuration("flight", cond.time)
     modes = cfg.modes(10)
-    cond = FlightCondition()
     rows = [["gust PSD", "nose-to-tail lag", "max rms moment (kN m)", "at x (m)",
              "rms moment at x = 18 m (kN m)"]]
     out = None
     for g in (GustSpectrum("dryden", 3.0, 533.4), GustSpectrum("von_karman", 3.0, 762.0)):
         for lag in (True, False):
-            r = response_of_modes(cfg.model, modes, cfg.thrust_station, cond, g, 0.01, lag)
+            r = open_loop_gust(cfg.model, modes, cfg.thrust_station, cond, g, 0.01, lag)
             e = np.unravel_index(int(np.argmax(r.rms_moment)), r.rms_moment.shape)
             i18 = int(np.argmin(np.abs(r.element_x[:, 1] - 18.0)))
             rows.append([f"{g.kind}, L {g.scale_length:g} m", "yes" if lag else "no",
@@ -139,14 +140,15 @@ def gust_table() -> tuple[list[list[str]], Check]:
     return rows, check
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     checks: list[Check] = []
     v = default_vehicle()
     cfg = v.configuration("launcher")
     modes = cfg.modes(12)
     lx, lh = v.launcher.x, v.launcher.height  # type: ignore[union-attr]
-    prof = WindProfile.uniform(SEED_WIND_SPEED)
-    res = {m: analyse(cfg, modes, lx, lh, prof, method=m) for m in ("full", "diagonal", "miles")}
+    prof = WindProfile.uniform(v.units.seed_wind_speed)
+    res = {m: analyse(cfg, modes, lx, lh, prof, v.units, method=m)
+           for m in ("full", "diagonal", "miles")}
     full = res["full"]
 
     rows = [["x (m)", "from base (m)", "M_DS (kN m)", "3 M_OD", "3 M_OL", "M_R"]]
@@ -221,7 +223,8 @@ def run(fast: bool = False) -> Section:
     checks.append(gust_check)
 
     sweep = resultant_vs_speed(v, np.arange(2.0, 50.5, 3.0 if fast else 1.0))
-    fig, ax = plt.subplots(1, 3, figsize=(14, 4))
+    fig = Figure(figsize=(14, 4))
+    ax = fig.subplots(1, 3)
     x = full.base_station - full.element_x.ravel()
     for y, lab in ((full.steady_moment, "steady drag"), (full.drag_peak, "3 sigma drag"),
                    (full.lift_peak, "3 sigma lift"), (full.resultant, "resultant")):
@@ -245,7 +248,7 @@ def run(fast: bool = False) -> Section:
     for a in ax:
         a.grid(alpha=0.3, which="both")
     fig.tight_layout()
-    fig_path = save(fig, "ground_winds")
+    fig_path = save(fig, "ground_winds", figures)
 
     i = int(np.argmax(sweep.oscillatory_lift / sweep.steady_drag))
     sep_rows = [["separation (f2/f1 - 1)"] + [f"{s:g}" for s in sep],
@@ -290,11 +293,12 @@ averages -0.05% +- 0.1% from the full double sum.)
 
 {markdown_table(mc_rows)}
 
-In-flight random gust (loads.gust): free-free vehicle at t = 60 s (350 m/s, q = 27 kPa,
-sigma_w = 3 m/s), slender-body running load 2 q dS/dx on the nose, 8 elastic modes at
-zeta 0.01, full double sum with the frequency-dependent generalized forces of the
-nose-to-tail gust penetration. No rigid-body response and no control (see loads.gust):
-an estimate of the elastic gust loads only, until the coupled in-flight analysis exists.
+In-flight random gust (loads.response.open_loop_gust): free-free vehicle at t = 60 s
+(350 m/s, q = 27 kPa, sigma_w = 3 m/s), slender-body running load 2 q dS/dx on the nose,
+8 elastic modes at zeta 0.01, full double sum with the frequency-dependent generalized
+forces of the nose-to-tail gust penetration. No rigid-body response and no control (see
+loads.response.open_loop_gust): an estimate of the elastic gust loads only, until the
+coupled in-flight analysis exists.
 
 {markdown_table(gust_rows)}
 """

@@ -5,8 +5,8 @@ the exact direct solution of the whole model."""
 from __future__ import annotations
 
 import warnings
+from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from beams.assembly import assemble_model
@@ -15,18 +15,19 @@ from loads.analyses.release import launch_in_wind, launch_release
 from loads.report.release import plot_release
 from loads.vehicle import default_vehicle
 from validation.reference.state_space import state_space_moments
-from validation.report import FIGURES, Check, Section, markdown_table
+from validation.report import Check, Section, markdown_table, save
 
 N_MODES = 10     # free-free elastic modes: 4 slosh + 6 bending (seed: six bending modes)
 ZETA = 0.02      # seed sec. 5.2.2
 FORWARD = 20.0   # m: stations forward of this are "away from the base" (2/3 of the length)
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     vehicle = default_vehicle()
     cfg = vehicle.configuration("launcher")
-    study = launch_in_wind(vehicle, n_modes=N_MODES, dampings=(0.0, ZETA),
-                           constrained_modes=2, duration=0.3 if fast else None)
+    # runs zeta = 0 and ZETA
+    study = launch_in_wind(vehicle, n_modes=N_MODES, zeta=ZETA, constrained_modes=2,
+                           duration=0.3 if fast else None)
     drag = study.system.patterns[0]
     free = cfg.model.free()
     n_dof = assemble_model(free, drag.stations()).n_dof
@@ -84,10 +85,7 @@ def run(fast: bool = False) -> Section:
     fig = plot_release(study)
     wind_text = study.wind.describe() if study.wind is not None else "given loads"
     fig.suptitle(f"{vehicle.name}: launch in a wind ({wind_text})", fontsize=10)
-    fig.tight_layout()
-    path = FIGURES / "launch_in_wind.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    path = save(fig, "launch_in_wind", figures, dpi=120)
     w = study.wind
     assert w is not None
     text = f"""

@@ -3,11 +3,13 @@ exact vs modal vs solve_ivp transients, and the release study of seed 001 Fig. 2
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
+from pathlib import Path
+
 import numpy as np
+from matplotlib.figure import Figure
 
 from fem import ElementTable, assemble, static_solve
-from loads.analyses.thrust import release_study
+from loads.analyses.thrust import ReleaseStudy, release_study
 from loads.vehicle import default_vehicle
 from spring_mass import tanks
 from spring_mass.chain import Chain
@@ -167,7 +169,7 @@ def three_solutions(ch: Chain) -> tuple[float, float]:
             float(np.abs(iv.x - ex.x).max() / scale))
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     checks, tank_rows = tank_checks()
     # Continuum: fixed-free rod, omega_n = (2n - 1) pi c / 2L.
     c = np.sqrt(3e9 / 3000.0)
@@ -189,7 +191,8 @@ def run(fast: bool = False) -> Section:
                 kind="abs",
             )
         )
-    fig, ax = plt.subplots(figsize=(5, 3.6))
+    fig = Figure(figsize=(5, 3.6))
+    ax = fig.subplots()
     for k in range(3):
         ax.loglog(ns, err[:, k], "o-", label=f"mode {k + 1}")
     ax.loglog(ns, err[0, 2] * (ns[0] / ns) ** 2, "k--", lw=0.8, label="slope -2")
@@ -199,7 +202,7 @@ def run(fast: bool = False) -> Section:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
-    fig_rod = save(fig, "longitudinal_rod_convergence")
+    fig_rod = save(fig, "longitudinal_rod_convergence", figures)
 
     # Dashpot calibration: eq. 59 alone vs refined by complex modes.
     ch = rod(20)
@@ -239,7 +242,7 @@ def run(fast: bool = False) -> Section:
               "integrator tolerance", kind="abs"),
     ]
 
-    # Release study on the default vehicle.
+    # Release study on the default vehicle (its [analysis.thrust]: 2.5 s after release).
     study = release_study(default_vehicle(), dt=2e-4 if fast else None)
     D, step = study.cases[3].max_compression, study.step_reference
     peak = np.abs(step).max()
@@ -275,8 +278,8 @@ def run(fast: bool = False) -> Section:
             kind="min",
         )
     )
-    rows = study.table()
-    keep = [r for r in rows if " " not in str(r["spring"])][::2]
+    rows = study.rows()
+    keep = [r for r in rows if " " not in r.spring][::2]
     rel_rows = [
         [
             "spring (stations)",
@@ -290,15 +293,14 @@ def run(fast: bool = False) -> Section:
     ]
     rel_rows += [
         [
-            str(r["spring"]),
-            *(f"{r[f'{n}_max_compression_kN']:.1f}" for n in "ABCD"),
-            f"{r['step_T-W_exact_kN']:.1f}",
-            f"{r['step_T-W_modal_kN']:.1f}",
+            r.spring,
+            *(f"{r.max_compression[n] / 1e3:.1f}" for n in "ABCD"),
+            f"{r.step_exact / 1e3:.1f}",
+            f"{r.step_modal / 1e3:.1f}",
         ]
         for r in keep
     ]
-    fig = study.plot()
-    fig_rel = save(fig, "release_study")
+    fig_rel = save(_release_figure(study), "release_study", figures)
     modal_gap = float(np.abs(study.step_modal - step).max() / peak)
     case_lines = "\n".join(
         f"- **{c.name}**: {c.description}; release at "
@@ -355,3 +357,42 @@ thrust` prints every spring).
         ),
         (fig_rod, fig_rel),
     )
+
+
+def _release_figure(study: ReleaseStudy) -> Figure:
+    """Left: max post-release compression along the vehicle (structure springs as
+    lines, tank-model springs as markers). Right: the most loaded spring's load
+    against time after release, for every case (kN, m: the default vehicle is SI)."""
+    fig = Figure(figsize=(12, 4.5))
+    ax1, ax2 = fig.subplots(1, 2)
+    tank = np.array([" " in n for n in study.spring_names])
+    structure = np.flatnonzero(~tank)
+    order = structure[np.argsort(study.stations[structure])]
+    x = study.stations[order]
+    for k, c in enumerate(study.cases):
+        color = f"C{k}"
+        ax1.plot(x, c.max_compression[order] / 1e3, "o-", ms=3, color=color,
+                 label=f"{c.name}: {c.description}")
+        ax1.plot(study.stations[tank], c.max_compression[tank] / 1e3, "x", ms=5, color=color)
+    ax1.plot(x, study.step_reference[order] / 1e3, "k--", lw=1,
+             label="step T - W on the free missile (exact)")
+    ax1.set_xlabel("station (m)")
+    ax1.set_ylabel("max compression after release (kN)")
+    ax1.set_title("post-launch axial loads (x: tank-model springs)")
+    ax1.legend(fontsize=7)
+    ax1.grid(alpha=0.3)
+    j = int(np.argmax(study.cases[1].max_compression))
+    for k, c in enumerate(study.cases):
+        tr = c.transient
+        keep = (tr.t >= tr.release_time - 0.2) & (tr.t <= tr.release_time + 1.0)
+        ax2.plot(tr.t[keep] - tr.release_time, tr.spring_load[keep, j] / 1e3,
+                 lw=0.6 if c.name == "C" else 1.2, color=f"C{k}",
+                 zorder=1 if c.name == "C" else 2, label=c.name)
+    ax2.axvline(0.0, color="0.5", lw=0.8, ls=":")
+    ax2.set_xlabel("time after release (s)")
+    ax2.set_ylabel("axial load (kN, compression +)")
+    ax2.set_title(f"spring {study.spring_names[j]} m")
+    ax2.legend(fontsize=8)
+    ax2.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig

@@ -3,6 +3,8 @@ spring-mass, and two rigid bodies joined by a rotational spring."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from beams import StickModel
@@ -31,7 +33,7 @@ def hinged_bodies(EI: float) -> tuple[float, float]:
     return md.eigenvalue[2], k * e @ np.linalg.solve(M, e)
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     rows = [["EI (N m^2)", "slosh: FE / exact - 1", "joint: FE / exact - 1"]]
     slosh, joint = [], []
     for EI in (1e9, 1e10, 1e11):

@@ -4,15 +4,17 @@ vehicle under a concentrated engine side force, against the exact direct solutio
 from __future__ import annotations
 
 import warnings
+from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from beams.assembly import assemble_model
 from fem import CoarseStepWarning
 from loads.response.recovery import integrate, load_case, modal_system, recover
 from loads.vehicle import default_vehicle
 from validation.reference.state_space import state_space_moments
-from validation.report import FIGURES, Check, Section, markdown_table
+from validation.report import Check, Section, markdown_table, save
 
 SIDE_FORCE = 1.0e4   # N at the stage-1 gimbal: 0.7 % of the thrust (engine misalignment)
 RISE = 0.02          # s, 1 - cos build-up of the side force
@@ -21,7 +23,7 @@ STATIONS = (5.0, 11.0, 18.0, 23.25)   # m; nodes of the default mesh (bay bounda
 COUNTS = (4, 5, 6, 8, 12, 16, 24)    # elastic modes (the first 4 are slosh)
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     vehicle = default_vehicle()
     cfg = vehicle.configuration("launcher")
     model = cfg.model.free()   # lift-off stack, no supports, no axial load
@@ -81,7 +83,8 @@ def run(fast: bool = False) -> Section:
             f"the series (first omitted mode {f_el[n]:.0f} Hz > 2 / rise); "
             "tests/test_recovery.py derives the rates on a uniform beam",
             kind="abs"))
-    fig = _figure(e_ma, e_md, first_bending)
+    fig = save(_figure(e_ma, e_md, first_bending), "mode_acceleration_convergence", figures,
+               dpi=120)
     text = f"""
 A lateral side force of {SIDE_FORCE / 1e3:g} kN at the stage-1 gimbal (x = {gimbal} m),
 built up over {RISE * 1e3:g} ms (1 - cos) and then held, acts on the lift-off stack of
@@ -115,10 +118,9 @@ def _at(values: np.ndarray, element_x: np.ndarray, station: float) -> np.ndarray
     return values[e, 0]
 
 
-def _figure(e_ma, e_md, first_bending):
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+def _figure(e_ma, e_md, first_bending) -> Figure:
+    fig = Figure(figsize=(6.4, 4.2))
+    ax = fig.subplots()
     n = np.array(COUNTS)
     for j, s in enumerate(STATIONS):
         ax.loglog(n, e_md[:, j], "o--", color=f"C{j}", ms=4, label=f"MD, x={s:g} m")
@@ -130,7 +132,4 @@ def _figure(e_ma, e_md, first_bending):
     ax.legend(fontsize=6, ncol=2)
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
-    path = FIGURES / "mode_acceleration_convergence.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return fig

@@ -3,6 +3,8 @@ model joined by the measured joint flexibility."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from beams import StickModel
@@ -51,7 +53,7 @@ def section_inertia_about(part: dict, cg: float) -> float:
     return p.pitch_inertia + p.mass * (p.cg - cg) ** 2
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     props = model().mass_properties()
     i_pay = section_inertia_about(PAYLOAD, props.cg)
     i_mot = section_inertia_about(MOTOR, props.cg)

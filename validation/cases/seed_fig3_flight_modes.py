@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
+from pathlib import Path
+
 import numpy as np
+from matplotlib.figure import Figure
 
 from loads.vehicle import default_vehicle
 from validation.report import Check, Section, markdown_table, save
@@ -18,11 +20,12 @@ def bending_modes(time: float, n_bending: int = 3):
     return cfg, md, idx
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     times = (0.0, 60.0, 100.0)
     rows = [["t (s)", "mass (t)", "a_x (m/s^2)", "slosh modes (Hz)", "bending 1-3 (Hz)",
              "seed Fig. 3 (Hz, its vehicle)", "max residual", "rigid |f| (Hz)"]]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), sharey=True)
+    fig = Figure(figsize=(13, 3.8))
+    axes = fig.subplots(1, 3, sharey=True)
     checks = []
     first = []
     for t, ax in zip(times, axes):
@@ -50,7 +53,7 @@ def run(fast: bool = False) -> Section:
     axes[0].set_ylabel("deflection (unit max)")
     fig.suptitle("GTS-2 free-free bending modes (engine clamped, follower thrust)")
     fig.tight_layout()
-    figure = save(fig, "fig3_flight_bending_modes")
+    figure = save(fig, "fig3_flight_bending_modes", figures)
     text = f"""
 The free-free bending-sloshing modes of the default vehicle through first-stage flight,
 with the engines clamped (delta = 0) and the thrust a follower force at the gimbal, as

@@ -3,6 +3,8 @@ axial acceleration on the first bending frequencies, on the launcher and in flig
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from loads.vehicle import default_vehicle
 from validation.report import Check, Section, markdown_table
 
@@ -38,7 +40,7 @@ def ratios(config: str, time: float = 0.0) -> dict[str, list[float]]:
     return out
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     rows = [
         [
             "configuration",

@@ -1,7 +1,8 @@
 """Shock response spectra against closed forms, and the modal shock bounds of seed 001
 sec. 5.4 against exact modal time histories (the measured conservatism).
 
-The references here are independent of :mod:`loads.shock`: the response of the
+The references here are independent of :mod:`loads.response.shock_spectra`: the
+response of the
 oscillator to a piecewise-linear base acceleration is written as a sum of closed-form
 step and ramp responses (one per sample, superposed), evaluated on a fine time grid
 and polished by ``scipy.optimize.minimize_scalar``; no recursive filter, no state
@@ -11,19 +12,25 @@ recovery. Continuous pulses use their own closed-form responses.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 from scipy.optimize import minimize_scalar
 
-from loads.response import shock_spectra as shock
+from loads.environment.ground_shock import GroundRecord, half_sine, study_records
 from loads.response import shock_bounds as sb
-from loads.vehicle import default_vehicle
+from loads.response import shock_spectra as shock
+from loads.vehicle import Vehicle, default_vehicle
 from validation.report import Check, Section, markdown_table, save
 
 PULSE_DURATION, RATE, Q = 0.011, 10_000.0, 10.0
 # Reference grid: 40 points per sample step, then a bounded scalar polish to 1e-14 s
 # (the grid alone misses a crest by ~(w h / 80)^2 / 2 = 1.2e-4 at 2 kHz).
 _GRID_PER_STEP = 40
+#: The shock analysis's default ground shock (ShockOptions, with the default vehicle's
+#: [analysis.shock] sample rate): a 0.5 g, 50 ms half-sine at 2000 samples/s.
+PULSE_G, PULSE_S, PULSE_RATE = 0.5, 0.050, 2000.0
 
 
 @dataclass(frozen=True)
@@ -187,6 +194,12 @@ class NewmarkComparison:
         return float(np.max(np.abs(moment[big] / self.modal_moment[big] - 1)))
 
 
+def default_pulse(vehicle: Vehicle) -> GroundRecord:
+    """The default ground shock (:data:`PULSE_G` g, :data:`PULSE_S` s, :data:`PULSE_RATE`
+    samples/s) in ``vehicle``'s gravity."""
+    return half_sine(PULSE_G, PULSE_S, PULSE_RATE, vehicle.gravity)
+
+
 def newmark_comparison(rate: float = 10_000.0, duration: float = 0.6) -> NewmarkComparison:
     """The full launcher model ``M u'' + C u' + K u = -M r z''`` (``C``: the damping of
     the 12 kept modes) by :func:`fem.newmark`, section loads from the element end forces
@@ -196,7 +209,8 @@ def newmark_comparison(rate: float = 10_000.0, duration: float = 0.6) -> Newmark
     from beams.conventions import section_loads
     from fem import newmark
 
-    cfg = default_vehicle().configuration("launcher", 0.0)
+    vehicle = default_vehicle()
+    cfg = vehicle.configuration("launcher", 0.0)
     modes = cfg.modes(12)
     gamma = sb.base_participation(cfg.model, modes, (cfg.thrust_station,))
     asm = assemble_model(cfg.model, (cfg.thrust_station,))
@@ -207,7 +221,7 @@ def newmark_comparison(rate: float = 10_000.0, duration: float = 0.6) -> Newmark
     r = asm.rigid_body[:, 0]
     MX = M @ modes.vectors
     C = MX @ np.diag(2 * sb.DEFAULT_ZETA * modes.omega) @ MX.T
-    rec = sb.default_pulse()
+    rec = default_pulse(vehicle)
     t = np.arange(int(duration * rate) + 1) / rate
     a = np.interp(t, np.arange(rec.acceleration.size) / rec.sample_rate, rec.acceleration,
                   right=0.0)
@@ -229,14 +243,16 @@ def newmark_comparison(rate: float = 10_000.0, duration: float = 0.6) -> Newmark
 
 
 def conservatism_study(fast: bool):
-    cfg = default_vehicle().configuration("launcher", 0.0)
+    vehicle = default_vehicle()
+    cfg = vehicle.configuration("launcher", 0.0)
     modes = cfg.modes(12)
     gamma = sb.base_participation(cfg.model, modes, (cfg.thrust_station,))
-    results = [sb.conservatism(modes, gamma, rec) for rec in sb.study_records(fast)]
+    results = [sb.conservatism(modes, gamma, rec)
+               for rec in study_records(vehicle.gravity, fast)]
     return modes, results
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     f, ours, ref = spectrum_accuracy(12 if fast else 60)
     err = np.abs(ours / ref - 1)
     saw = sawtooth_error()
@@ -280,7 +296,7 @@ def run(fast: bool = False) -> Section:
     conv_rows = [["rate (kHz)", "2", "4", "8", "16"],
                  ["max residual error", *(f"{e:.2e}" for e in conv)]]
     peer_rows = [["implementation", "max rel. error of maximax, same case"],
-                 ["loads.shock.srs", f"{err.max():.1e}"]]
+                 ["loads.response.shock_spectra.srs", f"{err.max():.1e}"]]
     peer_rows += [[f"pyyeti 1.4.7 srs, {k}", f"{v:.1e}"] for k, v in peers.items()]
 
     by_family: dict[str, list[float]] = {}
@@ -291,7 +307,8 @@ def run(fast: bool = False) -> Section:
     ratio = np.array([c.moment_ratio for c, _, _ in results])  # (records, methods)
     abs_lo, srss_lo, nrl_lo, cqc_lo = ratio.min(axis=0)
     abs_hi, srss_hi, nrl_hi, cqc_hi = ratio.max(axis=0)
-    figs = (_figure_spectrum(f, ours, ref), _figure_bounds(results[0]))
+    figs = (save(_figure_spectrum(f, ours, ref), "shock_spectra", figures),
+            save(_figure_bounds(results[0]), "shock_bounds", figures))
     nm_full, nm_el = nm.worst(nm.direct_moment), nm.worst(nm.elastic_moment)
     n_slosh, n_bend = modes.kind.count("slosh"), modes.kind.count("bending")
     mass_pct = 100 * modes.effective_mass[:, 0].sum() / modes.participating_mass[0]
@@ -304,7 +321,7 @@ def run(fast: bool = False) -> Section:
     rho = sb.cqc_correlation(modes.omega, np.full(modes.n, sb.DEFAULT_ZETA))
     rho_max = float(np.max(np.delete(rho[order[0]], order[0])))
     text = f"""
-**Shock response spectra** (`loads.shock.srs`): ramp-invariant recursive filters
+**Shock response spectra** (`loads.response.shock_spectra.srs`): ramp-invariant recursive filters
 (Smallwood) per frequency, with the true peak located inside each sampling step from the
 closed-form response to the linear-between-samples input, and the residual peak from
 the closed-form free vibration after the record. References are independent of the
@@ -354,11 +371,10 @@ dominant mode with any other kept mode is {rho_max:.2f}.
                     markdown_table(peer_rows), markdown_table(rows)), figs)
 
 
-def _figure_spectrum(f, ours, ref):
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-    axes[0].loglog(f, ours, "k", lw=1.5, label="loads.shock.srs (maximax)")
+def _figure_spectrum(f, ours, ref) -> Figure:
+    fig = Figure(figsize=(10, 3.8))
+    axes = fig.subplots(1, 2)
+    axes[0].loglog(f, ours, "k", lw=1.5, label="loads.response.shock_spectra.srs (maximax)")
     axes[0].loglog(f, ref, "o", color="C1", ms=3, mfc="none", label="closed form")
     axes[0].set_ylabel("absolute acceleration (g)")
     axes[0].set_title("1 g 11 ms half-sine, 10 kHz, Q = 10", fontsize=9)
@@ -370,15 +386,14 @@ def _figure_spectrum(f, ours, ref):
         ax.grid(which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    return save(fig, "shock_spectra")
+    return fig
 
 
-def _figure_bounds(result):
-    import matplotlib.pyplot as plt
-
+def _figure_bounds(result) -> Figure:
     c, bounds, exact = result
     x = bounds.element_x[:, 1]
-    fig, ax = plt.subplots(figsize=(7.5, 3.8))
+    fig = Figure(figsize=(7.5, 3.8))
+    ax = fig.subplots()
     ax.plot(x, exact.moment[:, 1] / 1e6, "k", lw=2.2, label="exact modal history")
     for m, style in zip(sb.METHODS, ("-", "--", "-.", ":")):
         ax.plot(x, bounds.moment.method(m)[:, 1] / 1e6, style, lw=1.2, label=m.upper())
@@ -388,4 +403,4 @@ def _figure_bounds(result):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    return save(fig, "shock_bounds")
+    return fig

@@ -3,6 +3,8 @@ amplification, and inertia relief of a free beam."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from beams import StickModel
@@ -11,7 +13,7 @@ from validation.report import Check, Section, markdown_table
 EI, KAG, L = 2.0e7, 5.0e6, 4.0
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     P = 1500.0
     exact = P * L**3 / (3 * EI) + P * L / KAG
     checks, rows = [], [["case", "elements", "computed", "exact", "error"]]

@@ -3,8 +3,10 @@ pinned-pinned; thick and slender; first six modes; convergence rate vs element c
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
+from pathlib import Path
+
 import numpy as np
+from matplotlib.figure import Figure
 
 from beams import StickModel
 from validation.reference import timoshenko_frequencies
@@ -33,12 +35,13 @@ def errors(bc: str, L: float, meshes) -> np.ndarray:
     return np.array([np.abs(fe_omega(bc, L, n) / ref - 1) for n in meshes])
 
 
-def run(fast: bool = False) -> Section:
+def run(fast: bool = False, figures: Path | None = None) -> Section:
     meshes = (4, 8, 16, 32, 64) if fast else (4, 8, 16, 32, 64, 128, 256)
     rows = [["beam", "BC", "f1 exact (Hz)", f"max error, 6 modes, n={meshes[-1]}",
              "fitted slope (modes 1-6)"]]
     checks = []
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharex=True)
+    fig = Figure(figsize=(13, 7))
+    axes = fig.subplots(2, 3, sharex=True)
     for (label, L), ax_row in zip(CASES.items(), axes):
         for bc, ax in zip(BCS, ax_row):
             err = errors(bc, L, meshes)
@@ -66,7 +69,7 @@ def run(fast: bool = False) -> Section:
         ax.set_ylabel("|f_FE / f_exact - 1|")
     axes[0, 0].legend(fontsize=7)
     fig.tight_layout()
-    figure = save(fig, "timoshenko_convergence")
+    figure = save(fig, "timoshenko_convergence", figures)
 
     # Limits: shear off and rotary inertia off must reach the Rayleigh / shear-beam /
     # Euler-Bernoulli solutions of the same exact equation.
