@@ -31,12 +31,12 @@ def cases(n: int, vehicle: Vehicle | None = None) -> Campaign:
     """``n`` cases of ``vehicle`` (default: the default vehicle), alternating ground wind
     and release, speeds spread over 8-30 m/s.
 
-    Release cases: 10 free-free modes, one damping run and no constrained-mode starts,
-    as before the options reorganization. ``ReleaseOptions.zeta`` now runs the damped
-    case *beside* the undamped one (two transients), and ``zeta = 0`` the undamped one
-    only, so one damping is ``zeta = 0`` (the damping value does not change the cost of
-    the exact modal integration); ``constrained_modes`` now defaults to 3 (each start
-    adds a ground-wind solve), so the old case default 0 is passed.
+    Release cases: 10 free-free modes, one damping, no constrained-mode starts, the
+    work of the cases before the options reorganization (then zeta 0.02 alone). Now a
+    ``zeta > 0`` runs beside the undamped case (two transients) and ``zeta = 0`` runs the
+    undamped case alone: one damping is ``zeta = 0`` (the exact modal integration costs
+    the same at any damping). ``constrained_modes`` now defaults to 3 (with a ground-wind
+    solve for their amplitudes): the old default 0 is passed.
     """
     speeds = np.linspace(8.0, 30.0, max(n // 2, 1))
     out = []

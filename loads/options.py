@@ -223,8 +223,10 @@ class ReleaseOptions(Options):
                                      flags=("--cd", "--drag-coefficient"), check="positive")
     air_density: float | None = option(None, "air density (default ISA sea level)",
                                        unit="density", check="positive")
-    zeta: float = option(0.02, "post-release modal damping run beside the undamped case "
-                         "(seed sec. 5.2.2; 0: undamped only)", check="ratio", main=True)
+    zeta: float = option(0.02, "post-release modal damping (seed sec. 5.2.2)", check="ratio",
+                         main=True)
+    undamped: bool = option(True, "also run the undamped case beside zeta (seed Fig. 20 "
+                            "shows both)")
     n_modes: int = option(10, "free-free elastic modes kept (slosh included)",
                           flags=("-n", "--n-modes"), check="count", main=True)
     constrained_modes: int = option(3, "launcher bending modes used as extra starts",

@@ -8,12 +8,17 @@ import pytest
 from beams import element
 from beams.assembly import assemble_model
 from fem.errors import InputError
-from loads.cli import main
 from loads.analyses.ground_wind import analyse, ground_wind_loads
-from loads.response.random_response import modal_load
+from loads.cli import main
 from loads.environment.spectra import StrouhalSpectrum
+from loads.environment.wind import WindProfile, wind_loading
+from loads.response.random_response import modal_load
+from loads.units import SI
 from loads.vehicle import default_vehicle
-from loads.environment.wind import SEED_WIND_SPEED, WindProfile
+
+SEED_WIND_SPEED = SI.seed_wind_speed  # 60 mph, seed 001 Fig. 17
+SEED_WIND = WindProfile.uniform(SEED_WIND_SPEED)
+OPEN_TERRAIN = WindProfile(speed=SEED_WIND_SPEED, reference_height=10.0)  # exponent 1/7
 
 
 @pytest.fixture(scope="module")
@@ -21,7 +26,7 @@ def setup():
     v = default_vehicle()
     cfg = v.configuration("launcher")
     modes = cfg.modes(12)
-    res = analyse(cfg, modes, v.launcher.x, v.launcher.height)
+    res = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI)
     return v, cfg, modes, res
 
 
@@ -75,7 +80,7 @@ def test_resultant_is_seed_eq_46(setup):
 
 def test_lift_scales_with_the_mean_square_coefficient(setup):
     v, cfg, modes, res = setup
-    r2 = analyse(cfg, modes, v.launcher.x, v.launcher.height,
+    r2 = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI,
                  lift=StrouhalSpectrum(rms=0.2))
     # linear response: mean square proportional to C_L rms^2 (0.2 / 0.1)^2 = 4
     assert np.allclose(r2.lift.moment, 4 * res.lift.moment, rtol=1e-12, atol=0)
@@ -83,7 +88,8 @@ def test_lift_scales_with_the_mean_square_coefficient(setup):
 
 def test_exposure_time_peak_factor(setup):
     v, cfg, modes, res = setup
-    r = analyse(cfg, modes, v.launcher.x, v.launcher.height, exposure_time=600.0)
+    r = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI,
+                exposure_time=600.0)
     k = r.lift_factor[-1, 1]
     nu_t = res.lift.moment_rate()[-1, 1] * 600.0
     a = np.sqrt(2 * np.log(nu_t))
@@ -93,8 +99,11 @@ def test_exposure_time_peak_factor(setup):
 
 def test_bad_ground_wind_input():
     v = default_vehicle()
-    with pytest.raises(InputError):
-        ground_wind_loads(v, profile=WindProfile.uniform(0.0))
+    with pytest.raises(InputError, match="ground-wind option speed = 0.0"):
+        ground_wind_loads(v, speed=0.0)
+    with pytest.raises(InputError, match="ground-wind option speeed = 10.0: unknown; did "
+                                         "you mean 'speed'"):
+        ground_wind_loads(v, speeed=10.0)
     with pytest.raises(InputError, match="zeta"):
         ground_wind_loads(v, zeta=0.0, method="miles")
     with pytest.raises(InputError, match="correlation"):
@@ -112,8 +121,8 @@ def test_cli_ground_wind(tmp_path, capsys):
     assert main(["ground-wind", "--out", str(tmp_path), "--json", "--method", "miles"]) == 0
     data = json.loads(capsys.readouterr().out)
     base = data["table"][0]
-    api = ground_wind_loads(default_vehicle(), WindProfile.uniform(SEED_WIND_SPEED),
-                            method="miles").table()[0]
+    api = ground_wind_loads(default_vehicle(), speed=SEED_WIND_SPEED, method="miles"
+                            ).table()[0]
     assert base["station"] == 30.0
     for key in ("steady_drag", "oscillatory_drag", "oscillatory_lift", "resultant"):
         assert base[key] == pytest.approx(getattr(api, key), rel=1e-12)
@@ -129,7 +138,7 @@ def test_miles_is_seed_eq_43_term_by_term(setup):
     # seed eq. 43 with M_n = 1: u^2(x) = d C_L^2 / (8 U) sum_n W_n^2 phi_n(x)^2 F(S_n) /
     # (zeta_n w_n^3), S_n = f_n d / U -- written out from the modes, no library call
     v, cfg, modes, _ = setup
-    r = analyse(cfg, modes, v.launcher.x, v.launcher.height, method="miles")
+    r = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI, method="miles")
     lift = StrouhalSpectrum.lift()
     U, d = SEED_WIND_SPEED, 3.0
     W = r.load.modal_force
@@ -142,22 +151,18 @@ def test_miles_is_seed_eq_43_term_by_term(setup):
 def test_random_response_refuses_unnormalized_modes(setup):
     v, cfg, modes, _ = setup
     with pytest.raises(InputError, match="normalization"):
-        analyse(cfg, modes.normalized("tip"), v.launcher.x, v.launcher.height)
+        analyse(cfg, modes.normalized("tip"), v.launcher.x, v.launcher.height, SEED_WIND, SI)
 
 
 @pytest.mark.parametrize("stations", [[0.0], [0.0, 5.0, 5.0], [-1.0, 10.0], [0.0, 31.0]])
 def test_wind_loading_bad_sample_stations_name_the_field(stations):
-    from loads.environment.wind import WindProfile, wind_loading
-
     model = default_vehicle().configuration("launcher").model
     with pytest.raises(InputError, match="stations"):
-        wind_loading(model, WindProfile(), 30.0, 3.0, stations=stations)
+        wind_loading(model, OPEN_TERRAIN, 30.0, 3.0, 0.55, 1.225, stations=stations)
 
 
 def test_wind_loading_at_given_stations_matches_the_default_sampling_on_its_nodes():
-    from loads.environment.wind import WindProfile, wind_loading
-
     model = default_vehicle().configuration("launcher").model
-    own = wind_loading(model, WindProfile(), 30.0, 3.0)
-    given = wind_loading(model, WindProfile(), 30.0, 3.0, stations=own.x[::2])
+    own = wind_loading(model, OPEN_TERRAIN, 30.0, 3.0, 0.55, 1.225)
+    given = wind_loading(model, OPEN_TERRAIN, 30.0, 3.0, 0.55, 1.225, stations=own.x[::2])
     np.testing.assert_array_equal(given.drag, own.drag[::2])

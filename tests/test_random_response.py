@@ -6,24 +6,24 @@ import pytest
 from scipy.integrate import quad
 
 from fem.errors import InputError
-from loads.gust import (
-    FlightCondition,
-    lagged_covariance,
-    normal_force_slope,
-    outer_diameter,
-    response_of_modes,
-)
+from loads.environment.aerodynamics import normal_force_slope, outer_diameter
+from loads.environment.flight_condition import FlightCondition
+from loads.environment.spectra import GustSpectrum, StrouhalSpectrum, white_noise
+from loads.response.open_loop_gust import open_loop_gust
 from loads.response.random_response import (
     InputPSD,
     frequency_grid,
+    lagged_covariance,
     modal_covariance,
     peak_factor,
     quadrature_projection,
     response_psd,
     upcrossing_rate,
 )
-from loads.environment.spectra import GustSpectrum, StrouhalSpectrum, white_noise
 from loads.vehicle import default_vehicle
+
+MAX_Q = FlightCondition(60.0, 350.0, 0.44, "max q")  # the default vehicle's
+DRYDEN = GustSpectrum("dryden", 3.0, 533.4)  # MIL-F-8785C at altitude, sigma 3 m/s
 from validation.cases.ground_winds import (
     miles_error_single,
     monte_carlo,
@@ -161,8 +161,8 @@ def test_slender_body_normal_force_sums_to_2_q_s_max(flight):
 
 def test_gust_without_lag_is_the_fully_correlated_double_sum(flight):
     cfg, modes = flight
-    cond, g = FlightCondition(), GustSpectrum("dryden", 3.0, 533.4)
-    r = response_of_modes(cfg.model, modes, cfg.thrust_station, cond, g, penetration=False)
+    cond, g = MAX_Q, DRYDEN
+    r = open_loop_gust(cfg.model, modes, cfg.thrust_station, cond, g, 0.01, penetration=False)
     xq, _, B = quadrature_projection(modes, cfg.model, cfg.thrust_station)
     W = (B * normal_force_slope(cfg.model, xq, cond.dynamic_pressure)).sum(axis=1)[2:]
     ref = modal_covariance(modes.omega[2:], np.full(6, 0.01), np.outer(W, W),
@@ -173,8 +173,8 @@ def test_gust_without_lag_is_the_fully_correlated_double_sum(flight):
                                                  rel=1e-3)
     # free ends carry no moment; response is linear in sigma
     assert r.rms_moment[0, 0] < 1e-8 * r.rms_moment.max()
-    r2 = response_of_modes(cfg.model, modes, cfg.thrust_station, cond,
-                           GustSpectrum("dryden", 6.0, 533.4), penetration=False)
+    r2 = open_loop_gust(cfg.model, modes, cfg.thrust_station, cond,
+                        GustSpectrum("dryden", 6.0, 533.4), 0.01, penetration=False)
     assert np.allclose(r2.rms_moment, 2 * r.rms_moment, rtol=1e-12, atol=0)
 
 
@@ -183,7 +183,7 @@ def test_lag_of_a_single_point_force_changes_nothing():
     w, z = 2 * np.pi * np.array([1.0, 3.0]), np.full(2, 0.02)
     forces = np.array([[0.0, 2.0, 0.0], [0.0, -1.0, 0.0]])
     x = np.array([1.0, 7.0, 20.0])
-    psd = GustSpectrum().angle_of_attack(100.0)
+    psd = GustSpectrum("dryden", 1.0, 533.4).angle_of_attack(100.0)
     a = lagged_covariance(w, z, forces, x, 100.0, psd, penetration=True).c0
     b = lagged_covariance(w, z, forces, x, 100.0, psd, penetration=False).c0
     assert np.allclose(a, b, rtol=1e-12, atol=0)
@@ -206,7 +206,6 @@ def test_lag_of_a_single_point_force_changes_nothing():
 def test_bad_gust_input(flight):
     cfg, modes = flight
     with pytest.raises(InputError, match="velocity"):
-        FlightCondition(velocity=0.0)
+        FlightCondition(60.0, 0.0, 0.44)
     with pytest.raises(InputError, match="zeta"):
-        response_of_modes(cfg.model, modes, cfg.thrust_station, FlightCondition(),
-                          GustSpectrum(), zeta=0.0)
+        open_loop_gust(cfg.model, modes, cfg.thrust_station, MAX_Q, DRYDEN, zeta=0.0)

@@ -172,10 +172,9 @@ def test_default_time_step_resolves_every_kept_mode():
 def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
     import json
 
-    from loads.cli import main
     from loads.analyses.release import launch_in_wind
+    from loads.cli import main
     from loads.vehicle import default_vehicle
-    from loads.environment.wind import WindProfile
 
     args = ["release", "--out", str(tmp_path), "-n", "6", "--constrained", "1",
             "--duration", "0.3", "--speed", "20"]
@@ -186,11 +185,11 @@ def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
         assert (tmp_path / name).stat().st_size > 0
     assert main(args + ["--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    api = launch_in_wind(default_vehicle(), WindProfile.uniform(20.0), n_modes=6,
-                         constrained_modes=1, duration=0.3)
+    api = launch_in_wind(default_vehicle(), speed=20.0, n_modes=6, constrained_modes=1,
+                         duration=0.3)
     rows = api.envelope_table()
     key = "steady wind, zeta=0.02"
-    assert [r["station_m"] for r in data["envelope"]] == [r["station_m"] for r in rows]
+    assert [r["station"] for r in data["envelope"]] == [r["station"] for r in rows]
     np.testing.assert_allclose([r[key][-1] for r in data["envelope"]],
                                [r[key][-1] for r in rows], rtol=1e-12)
     import meshio
@@ -198,13 +197,13 @@ def test_cli_release_writes_envelope_consistent_with_the_api(tmp_path, capsys):
     vtu = meshio.read(tmp_path / "release_envelope.vtu")
     nodes = vtu.points[:, 0]
     for r in data["envelope"]:
-        i = int(np.argmin(np.abs(nodes - r["station_m"])))
-        assert vtu.point_data["pre_release_moment_Nm"][i] == pytest.approx(
-            r["pre_release_moment_Nm"], rel=1e-12, abs=1e-9)
+        i = int(np.argmin(np.abs(nodes - r["station"])))
+        assert vtu.point_data["pre_release_moment_N_m"][i] == pytest.approx(
+            r["pre_release_moment"], rel=1e-12, abs=1e-9)
     # the drag moment at the base scales with the speed squared (20 vs 26.8 m/s)
-    base = data["envelope"][-1]["pre_release_moment_Nm"]
+    base = data["envelope"][-1]["pre_release_moment"]
     ref = launch_in_wind(default_vehicle(), n_modes=6, constrained_modes=0, duration=0.05)
-    assert base == pytest.approx(ref.envelope_table()[-1]["pre_release_moment_Nm"]
+    assert base == pytest.approx(ref.envelope_table()[-1]["pre_release_moment"]
                                  * (20.0 / 26.8224) ** 2, rel=1e-6)
 
 
@@ -227,7 +226,7 @@ def test_ground_wind_swing_amplitude_is_three_sigma_of_the_lift_response():
     start = st.starts[1]
     j = int(start.name.split()[2]) - 1
     n = st.launcher_modes.n
-    gw = ground_wind_loads(v, st.wind.profile, n_modes=n)
+    gw = ground_wind_loads(v, n_modes=n)  # the same (default) wind
     rms = np.sqrt(gw.lift.covariance.c0[j, j])
     # the start is that mode scaled: its modal coordinate is +-3 rms
     md = st.launcher_modes
@@ -246,8 +245,8 @@ def test_pre_release_state_is_the_ground_wind_steady_state():
 
     v = default_vehicle()
     st = launch_in_wind(v, n_modes=4, constrained_modes=0, duration=0.05)
-    gw = ground_wind_loads(v, st.wind.profile)
-    assert st.wind.describe() == gw.wind.describe() == "uniform 26.8224 m/s"
+    gw = ground_wind_loads(v)
+    assert st.wind.describe() == gw.wind.describe() == "uniform 26.82 m/s"
     pre = st.starts[0].moment
     assert pre.shape == gw.steady.moment.shape
     np.testing.assert_allclose(pre, gw.steady.moment, rtol=0, atol=1e-10 * np.abs(pre).max())

@@ -9,11 +9,19 @@ import pytest
 
 from beams.assembly import assemble_model
 from fem.errors import InputError, ModelError
-from loads.response import shock_spectra as shock
-from loads.response import shock_bounds as sb
 from loads.cli import main
+from loads.environment import ground_shock as records
+from loads.response import shock_bounds as sb
+from loads.response import shock_spectra as shock
 from loads.vehicle import default_vehicle
 from validation.cases.shock_spectra import newmark_comparison
+
+G = 9.80665  # the default vehicle's (SI) standard gravity
+
+
+def default_pulse():
+    """The default vehicle's ground shock: 0.5 g, 50 ms half-sine at 2000 samples/s."""
+    return records.half_sine(0.5, 0.05, 2000.0, G)
 
 
 @pytest.fixture(scope="module")
@@ -92,7 +100,7 @@ def test_modal_moment_history_matches_direct_newmark():
 
 def test_absolute_sum_never_below_exact(launcher):
     _, modes, gamma = launcher
-    for rec in sb.study_records(fast=True):
+    for rec in records.study_records(G, fast=True):
         c, bounds, exact = sb.conservatism(modes, gamma, rec)
         # The bound holds pointwise (continuous spectra >= sampled exact peaks); round-off
         # at moment nodes (both ~0) is allowed for by 1e-9 of the largest moment.
@@ -112,7 +120,7 @@ def test_single_mode_bound_is_exact():
     modes = cfg.modes(5)
     one = _keep_mode(modes, 4)
     gamma = sb.base_participation(cfg.model, modes, (cfg.thrust_station,))[[4]]
-    rec = sb.half_sine(0.5, 0.2)
+    rec = records.half_sine(0.5, 0.2, 2000.0, G)
     bounds = sb.shock_bounds(one, gamma, rec.acceleration, rec.sample_rate)
     exact = sb.exact_peaks(one, gamma, rec.acceleration, rec.sample_rate,
                            points_per_period=400, ring_down=5.0)
@@ -133,7 +141,7 @@ def _keep_mode(modes, i):
 
 def test_bad_inputs(launcher):
     _, modes, gamma = launcher
-    rec = sb.default_pulse()
+    rec = default_pulse()
     with pytest.raises(InputError):
         sb.shock_bounds(modes, gamma, rec.acceleration, rec.sample_rate, zeta=0.0)
     with pytest.raises(InputError):
@@ -147,12 +155,22 @@ def test_bad_inputs(launcher):
 
 
 def test_records_are_seeded_and_start_at_rest():
-    for rec in sb.study_records(fast=False):
+    for rec in records.study_records(G, fast=False):
         assert rec.acceleration[0] == pytest.approx(0.0, abs=1e-9)
         assert abs(rec.acceleration[-1]) < 1e-9 * np.abs(rec.acceleration).max() + 1e-12
-        assert np.abs(rec.acceleration).max() <= 0.5 * sb.G * (1 + 1e-12)
-    a1 = sb.earthquake_like(4).acceleration
-    np.testing.assert_array_equal(a1, sb.earthquake_like(4).acceleration)
+        assert np.abs(rec.acceleration).max() <= 0.5 * G * (1 + 1e-12)
+    a1 = records.earthquake_like(4, G).acceleration
+    np.testing.assert_array_equal(a1, records.earthquake_like(4, G).acceleration)
+
+
+@pytest.mark.parametrize("duration, rate, match", [
+    (0.0, 2000.0, "duration = 0.0"), (-1.0, 2000.0, "duration = -1.0"),
+    (1e-6, 2000.0, "spans 0.002 samples"), (0.05, 0.0, "sample_rate"),
+    (0.0503, 2000.0, "not a whole number of samples")])
+def test_half_sine_refuses_what_it_cannot_resolve(duration, rate, match):
+    # formerly a 0, -1 or 1e-6 s pulse was silently replaced by a 1 ms one
+    with pytest.raises(InputError, match=match):
+        records.half_sine(0.5, duration, rate, G)
 
 
 def test_cli_shock(tmp_path, capsys, launcher):
@@ -166,9 +184,10 @@ def test_cli_shock(tmp_path, capsys, launcher):
     assert main(["shock", "--out", str(tmp_path), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     np.testing.assert_allclose([m["gamma"] for m in data["modes"]], gamma, rtol=1e-12)
-    assert all(s["abs_Nm"] >= s["exact_Nm"] * (1 - 1e-9) for s in data["stations"])
+    assert all(s["estimates"]["abs"] >= s["exact"] * (1 - 1e-9) for s in data["stations"])
     assert data["conservatism"]["moment_abs"] >= 1.0
-    rec = sb.default_pulse()
+    assert data["sample_rate"] == 2000.0  # the default vehicle's [analysis.shock]
+    rec = default_pulse()
     sd = shock.srs(rec.acceleration, rec.sample_rate, modes.frequency, zeta=0.02,
                    kind="relative_displacement").maximax
-    np.testing.assert_allclose([m["sd_m"] for m in data["modes"]], sd, rtol=1e-12)
+    np.testing.assert_allclose([m["sd"] for m in data["modes"]], sd, rtol=1e-12)

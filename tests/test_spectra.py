@@ -54,8 +54,14 @@ def test_drag_band_sits_at_twice_the_shedding_frequency():
 
 
 def test_default_vehicle_reynolds_number_is_above_roshko_transition():
-    # 3 m at 26.8 m/s: Re ~ 5.5e6 > 3.5e6 (Roshko 1961: S = 0.27 there)
-    assert reynolds_number(26.8224, 3.0) > 3.5e6
+    # 3 m at 26.8 m/s in sea-level air: Re ~ 5.5e6 > 3.5e6 (Roshko 1961: S = 0.27 there),
+    # the same in every unit system
+    from loads.units import unit_system
+
+    for name, L in (("SI", 1.0), ("US-ft", 0.3048), ("US-in", 0.0254)):
+        u = unit_system(name)
+        re = reynolds_number(26.8224 / L, 3.0 / L, u.air_kinematic_viscosity)
+        assert re == pytest.approx(26.8224 * 3.0 / 1.46e-5, rel=1e-12) and re > 3.5e6
     assert shedding_frequency(0.27, 26.8224, 3.0) == pytest.approx(0.27 * 26.8224 / 3.0)
 
 
@@ -105,5 +111,6 @@ def test_zero_wind_speed_is_refused():
 @pytest.mark.parametrize("kwargs", [dict(kind="kaimal"), dict(sigma=0.0),
                                     dict(scale_length=-1.0), dict(component="up")])
 def test_bad_gust_input(kwargs):
-    with pytest.raises(InputError):
-        GustSpectrum(**kwargs)
+    good = dict(kind="dryden", sigma=3.0, scale_length=533.4)
+    with pytest.raises(InputError, match=next(iter(kwargs))):
+        GustSpectrum(**(good | kwargs))

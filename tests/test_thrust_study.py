@@ -63,7 +63,7 @@ def test_thrust_cli_json(tmp_path, capsys):
     assert [c["name"] for c in data["cases"]] == ["A", "B", "C", "D"]
     assert (tmp_path / "thrust_release_study.csv").stat().st_size > 0
     assert (tmp_path / "thrust_release_study.png").stat().st_size > 0
-    assert data["full_thrust_N"] > data["weight_N"]
+    assert data["full_thrust"] > data["weight"] and data["units"]["force"] == "N"
 
 
 def test_longitudinal_model_input_rules(tmp_path):

@@ -56,6 +56,8 @@ from loads.response.random_response import (
 )
 from loads.units import UnitSystem
 
+_DEFAULTS = GroundWindOptions()
+
 if TYPE_CHECKING:
     from beams.modes import Modes
     from beams.static import StaticResponse
@@ -227,13 +229,15 @@ def ground_wind_loads(vehicle: Vehicle, options: GroundWindOptions | None = None
 
 def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: float,
             profile: WindProfile, units: UnitSystem, lift: StrouhalSpectrum | None = None,
-            drag: StrouhalSpectrum | None = None, drag_coefficient: float = 0.55,
-            zeta: float | np.ndarray = 0.01, method: str = "full",
-            correlation_diameters: float | None = None, sigma_factor: float = 3.0,
-            exposure_time: float | None = None,
+            drag: StrouhalSpectrum | None = None,
+            drag_coefficient: float = _DEFAULTS.drag_coefficient,
+            zeta: float | np.ndarray = _DEFAULTS.zeta, method: str = _DEFAULTS.method,
+            correlation_diameters: float | None = None,
+            sigma_factor: float = _DEFAULTS.sigma_factor, exposure_time: float | None = None,
             air_density: float | None = None) -> GroundWindLoads:
-    """:func:`ground_wind_loads` on given launcher modes (reused across wind speeds);
-    ``air_density`` None: ISA sea level in ``units``."""
+    """:func:`ground_wind_loads` on given launcher modes (reused across wind speeds); the
+    defaults are :class:`~loads.options.GroundWindOptions`'; ``air_density`` None: ISA
+    sea level in ``units``."""
     lift = StrouhalSpectrum.lift() if lift is None else lift
     drag = StrouhalSpectrum.drag() if drag is None else drag
     rho = units.sea_level_density if air_density is None else air_density

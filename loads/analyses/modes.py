@@ -23,7 +23,7 @@ from loads.vehicle import Configuration, Vehicle
 
 @dataclass(frozen=True)
 class ModeRow:
-    """One mode: frequency (Hz), kind, generalized mass at unit nose deflection (mass;
+    """One mode: frequency (Hz; round-off for a rigid-body mode), kind, generalized mass at unit nose deflection (mass;
     None where the nose does not move), effective mass (mass) and its share of the
     total, share of strain energy in slosh springs."""
 
@@ -58,7 +58,7 @@ class ModesResult:
         out = []
         for r in self.modes.table():
             out.append(ModeRow(
-                mode=r["mode"], frequency_hz=0.0 if r["kind"] == "rigid" else r["frequency_hz"],
+                mode=r["mode"], frequency_hz=r["frequency_hz"],
                 kind=r["kind"], generalized_mass_tip=r["generalized_mass_tip"],
                 effective_mass=r["effective_mass"],
                 effective_mass_fraction=r["effective_mass"] / mass,

@@ -214,7 +214,7 @@ def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
             ground_wind = ground_wind_loads(vehicle, gw_opts)
         n = opts.constrained_modes + len(cfg.model.slosh) + 2
         amplitudes = sigma_factor * np.sqrt(np.diag(ground_wind.lift.covariance.c0))[:n]
-    dampings = (0.0, opts.zeta) if opts.zeta > 0 else (0.0,)
+    dampings = tuple(sorted({opts.zeta, 0.0} if opts.undamped else {opts.zeta}))
     study = launch_release(cfg.model, drag, cfg.axial_acceleration, cfg.thrust_station,
                            opts.n_modes, dampings, opts.constrained_modes, opts.duration,
                            opts.dt, wind=wind, swing_amplitudes=amplitudes)

@@ -100,8 +100,9 @@ def release_case(vehicle: Vehicle, options: Options) -> CaseOutput:
     assert isinstance(options, ReleaseOptions)
     st = launch_in_wind(vehicle, options)
     x = st.system.model.stations
-    peak = np.max([_at(st.element_x, r.peak_moment[-1], x) for r in st.responses.values()],
-                  axis=0)
+    # every start, at the case's damping (the undamped reference run aside)
+    peak = np.max([_at(st.element_x, r.peak_moment[-1], x)
+                   for (_, z), r in st.responses.items() if z == options.zeta], axis=0)
     pre = _at(st.element_x, np.abs(st.starts[0].moment), x)
     return CaseOutput(
         (_station("release_peak_moment", "moment", x, peak),

@@ -21,7 +21,7 @@ def flight_output(res: FlightResult, out: Path) -> Output:
     L, M = u.tag("length"), u.tag("moment")
     files = [write_table_csv(out / "flight_poles.csv", [
         {"label": p.label, "real": p.s.real, "imag": p.s.imag,
-         "frequency_Hz": p.frequency_hz, "damping": p.damping} for p in st.poles])]
+         "frequency_hz": p.frequency_hz, "damping": p.damping} for p in st.poles])]
     files.append(write_table_csv(out / "flight_gust_peaks.csv", [
         {f"station_{L}": r.station, f"peak_total_{M}": r.total,
          f"peak_pseudostatic_{M}": r.pseudostatic, f"peak_dynamic_{M}": r.dynamic,
@@ -94,9 +94,14 @@ def flight_output(res: FlightResult, out: Path) -> Output:
         f"{np.degrees(rnd.rms_alpha_T):.3f} deg",
         "moments: " + m.system.modes.moment_convention,
     )
-    data = {"vehicle": res.vehicle, "units": {"moment": u.label("moment"),
-                                              "station": u.length},
-            **st.as_json(), "gust_peaks": [vars(r) for r in res.rows()]}
+    data = {"vehicle": res.vehicle, "units": {"moment": u.label("moment"), "station": u.length,
+                                              "velocity": V},
+            **st.as_json(),
+            "gust": {"shape": res.options.gust, "amplitude": res.gust_amplitude,
+                     "length": res.gust_length},
+            "peak_alpha_T_deg": float(np.degrees(np.abs(g.alpha_T).max())),
+            "peak_engine_angle_deg": float(np.degrees(np.abs(g.delta).max())),
+            "gust_peaks": [vars(r) for r in res.rows()]}
     return Output(f"{res.vehicle} -- in flight, {m.label}", summary, (poles, margins),
                   notes, figs, tuple(files), data)
 

@@ -88,14 +88,16 @@ class ReportRun:
 
 def run_report(vehicle: Vehicle, out: Path, progress: bool = False,
                analyses: tuple[str, ...] = REPORT_ANALYSES,
-               options: Mapping[str, Options] | None = None) -> ReportRun:
+               options: Mapping[str, Options] | None = None,
+               sections: tuple[Section, ...] | None = None) -> ReportRun:
     """Run the sections of ``analyses`` (with ``options`` replacing the vehicle's own
-    per analysis) on ``vehicle`` and write ``out/report.html``."""
+    per analysis), or the given ``sections``, on ``vehicle``; write ``out/report.html``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     runs = []
     done: dict[str, Any] = {}
-    sections = standard_sections(vehicle, analyses, options)
+    if sections is None:
+        sections = standard_sections(vehicle, analyses, options)
     for s in tqdm(sections, desc="report", unit="section", disable=not progress):
         t0 = time.perf_counter()
         cmd = command_line(s, vehicle)

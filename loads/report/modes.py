@@ -20,7 +20,7 @@ def modes_output(result: ModesResult, out: Path) -> Output:
     rows = result.rows()
     m, L = u.label("mass"), u.length
     files = [write_table_csv(out / f"{stem}.csv", [
-        {"mode": r.mode, "frequency_Hz": r.frequency_hz, "kind": r.kind,
+        {"mode": r.mode, "frequency_hz": r.frequency_hz, "kind": r.kind,
          f"generalized_mass_tip_{u.tag('mass')}": r.generalized_mass_tip,
          f"effective_mass_{u.tag('mass')}": r.effective_mass,
          "effective_mass_fraction": r.effective_mass_fraction,
@@ -45,7 +45,7 @@ def modes_output(result: ModesResult, out: Path) -> Output:
             Column("mode", fmt="d"), Column("frequency", "Hz", ".4f"), Column("kind"),
             Column("Mn tip=1", m, ".6g"), Column("eff. mass", "%", ".2f"),
             Column("slosh SE", "%", ".1f")),
-        tuple((r.mode, r.frequency_hz, r.kind,
+        tuple((r.mode, 0.0 if r.kind == "rigid" else r.frequency_hz, r.kind,
                r.generalized_mass_tip if r.generalized_mass_tip is not None else "(nose node)",
                _percent(r.effective_mass_fraction), 100 * r.slosh_energy_fraction)
               for r in rows))

@@ -23,7 +23,7 @@ def shock_output(res: ShockResult, out: Path) -> Output:
     unit_of = {"absolute_acceleration": A, "relative_displacement": L,
                "pseudo_velocity": u.tag("velocity")}
     f = res.spectra["relative_displacement"].frequency
-    spec_rows = [{"frequency_Hz": float(fi)} | {
+    spec_rows = [{"frequency_hz": float(fi)} | {
         f"{k}_{part}_{unit_of[k]}": float(getattr(s, part)[i])
         for k, s in res.spectra.items() for part in ("maximax", "primary", "residual")}
         for i, fi in enumerate(f)]

@@ -69,13 +69,14 @@ from beams.assembly import assemble_model
 from fem import participation, solve_modal
 from fem.errors import InputError, ModelError
 from loads.environment.ground_shock import GroundRecord
+from loads.options import ShockOptions
 from loads.response import shock_spectra as shock
 
 if TYPE_CHECKING:
     from beams.model import StickModel
     from beams.modes import Modes
 
-DEFAULT_ZETA = 0.02
+DEFAULT_ZETA = ShockOptions().zeta  # the one default: loads.options
 METHODS = ("abs", "srss", "nrl", "cqc")
 
 
