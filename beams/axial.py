@@ -32,6 +32,7 @@ exact.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import sparse
@@ -39,6 +40,10 @@ from scipy import sparse
 from beams import element
 from beams.assembly import Assembled
 from fem import ElementTable, assemble
+from fem.errors import InputError, ModelError
+
+if TYPE_CHECKING:
+    from beams.model import StickModel
 
 
 @dataclass(frozen=True)
@@ -112,3 +117,33 @@ def _slosh_coupling(asm: Assembled, a: float) -> ElementTable:
     pattern = np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 1.0], [0.0, 1.0, 0.0]])
     mats = (a * mass)[:, None, None] * pattern
     return ElementTable(dofs.reshape(-1, 3), mats.reshape(-1, 3, 3))
+
+
+def axial_condition(model: StickModel, asm: Assembled, a: float,
+                    thrust_station: float | None, n_rigid: int) -> AxialState:
+    """The axial state of ``model`` (assembled as ``asm``) under axial acceleration ``a``:
+    a fixed-direction reaction at ``thrust_station`` (default the aft end) when the
+    model is supported (``n_rigid == 0``), a follower thrust there when it is free."""
+    rhoA = model.rhoA[asm.mesh.bay]
+    if n_rigid == 0:
+        station = model.stations[-1] if thrust_station is None else thrust_station
+        return axial_state(asm, rhoA, a, station, follower=False)
+    if n_rigid == 2:
+        if a < 0:
+            raise InputError(
+                "axial_acceleration", a,
+                "must be > 0 on a free vehicle: the follower thrust at the gimbal pushes "
+                "forward (a deceleration by drag is not a follower load at the gimbal)",
+            )
+        if thrust_station is None:
+            raise InputError(
+                "thrust_station", None,
+                "a free vehicle under axial acceleration needs the station of the thrust "
+                "(engine gimbal), where the follower thrust acts",
+            )
+        return axial_state(asm, rhoA, a, thrust_station, follower=True)
+    raise ModelError(
+        f"the model keeps {n_rigid} rigid-body mode(s) under axial acceleration: a vehicle "
+        "free to pitch under a fixed-direction axial load tips over. Support it fully "
+        "(launcher) or remove every support (flight, with a follower thrust)"
+    )

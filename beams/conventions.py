@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from fem.errors import InputError
+
 MOMENT_CONVENTION = (
     "M: moment exerted on the forward part by the aft part, counterclockwise about +z "
     "positive (M = EI dpsi/dx; M > 0 compresses the +y side)"
@@ -68,7 +70,6 @@ def node_section(element_x: np.ndarray, station: float, side: str = "aft",
     then give the one section there is. ``hint`` is appended to the error raised when
     ``station`` is not a node (within 1e-9 of the length, the mesh's merge tolerance).
     """
-    from fem.errors import InputError
 
     if side not in ("aft", "fwd"):
         raise InputError("side", side, "must be 'aft' or 'fwd'")

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from beams import element
+from beams.model import check_station
 from fem.checks import finite
 from fem.errors import InputError
 
@@ -48,7 +49,6 @@ class LateralLoads:
 
 def checked(model: StickModel, forces=(), moments=(), distributed=None) -> LateralLoads:
     """A :class:`LateralLoads` with every station on ``model`` and every value finite."""
-    from beams.model import check_station
 
     f = tuple((check_station(model, "force x", x), finite("force", v)) for x, v in forces)
     c = tuple((check_station(model, "moment x", x), finite("moment", v)) for x, v in moments)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from beams.attachments import Clamp, GroundSpring, Joint, PointMass, SloshMass
-from fem.checks import finite, integer, positive, real_array
+from fem.checks import finite, integer, number, positive, real_array
 from fem.errors import InputError
 
 if TYPE_CHECKING:
@@ -129,9 +129,11 @@ class StickModel:
         elements (attachments anywhere add nodes; the subdivision adapts around them)."""
         positive("length", length)
         integer("n_elements", n_elements, minimum=1)
+        for name, v in (("EI", EI), ("KAG", KAG), ("rhoA", rhoA), ("rhoI", rhoI)):
+            number(name, v)  # a scalar each (the bay checks follow in the constructor)
         kwargs.setdefault("elements_per_bay", int(n_elements))
-        return cls(stations=np.array([0.0, float(length)]), EI=[EI], KAG=[KAG],
-                   rhoA=[rhoA], rhoI=[rhoI], **kwargs)
+        return cls(stations=np.array([0.0, float(length)]), EI=np.array([EI]),
+                   KAG=np.array([KAG]), rhoA=np.array([rhoA]), rhoI=np.array([rhoI]), **kwargs)
 
     def clamp(self, x: float) -> StickModel:
         """Hold deflection and rotation at zero at station ``x``."""
@@ -190,20 +192,20 @@ class StickModel:
         thrust_station: float | None = None, stations=(),
     ) -> Modes:
         """Lowest ``n`` modes (rigid-body modes first). See :func:`beams.modes.solve_modes`."""
-        from beams.modes import solve_modes
+        from beams.modes import solve_modes  # noqa: PLC0415 - it imports this module
 
         return solve_modes(self, n, axial_acceleration, thrust_station, stations)
 
     def mass_properties(self) -> MassProperties:
         """Total mass, CG station and pitch inertia about the CG."""
-        from beams.properties import mass_properties
+        from beams.properties import mass_properties  # noqa: PLC0415 - it imports this module
 
         return mass_properties(self)
 
     def static(self, forces=(), moments=(), distributed=None, axial_acceleration: float = 0.0,
                thrust_station: float | None = None, stations=()) -> StaticResponse:
         """Static response to lateral loads. See :func:`beams.static.solve_static`."""
-        from beams.static import solve_static
+        from beams.static import solve_static  # noqa: PLC0415 - it imports this module
 
         return solve_static(self, forces, moments, distributed, axial_acceleration,
                             thrust_station, stations)

@@ -9,10 +9,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from beams.assembly import Assembled, assemble_model
-from beams.axial import AxialState, axial_state
+from beams.axial import AxialState, axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
+from beams.model import check_station
 from fem import DofMap, effective_mass, eigensolve, surviving_rigid_modes
 from fem.errors import InputError, ModelError
+from fem.export import write_table_csv, write_vtu
 from fem.solve import spd_solver
 
 if TYPE_CHECKING:
@@ -161,7 +163,6 @@ class Modes:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write the mode table (one row per mode) to CSV."""
-        from fem.export import write_table_csv
 
         return write_table_csv(path, self.table())
 
@@ -178,7 +179,6 @@ class Modes:
     def to_vtu(self, path: str | Path) -> Path:
         """Write the shapes as a VTU line mesh along x; each mode is a vector field
         ``mode_NN`` (lateral deflection along y) for ParaView's *Warp By Vector*."""
-        from fem.export import write_vtu
 
         n_nodes = len(self.x)
         points = np.zeros((n_nodes + len(self.slosh_x), 3))
@@ -201,7 +201,7 @@ class Modes:
         beam deflection and the slosh masses' absolute displacement (markers on stems),
         scaled together to a unit maximum. A pyplot figure (:func:`draw` draws the same
         on a figure of your own)."""
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # noqa: PLC0415 - pyplot only for interactive plots
 
         numbers = self._plot_numbers(modes)
         cols = 2 if len(numbers) > 1 else 1
@@ -273,7 +273,6 @@ def solve_modes(
         Axial load past buckling (or a follower thrust past flutter), a vehicle free to
         tip under a fixed-direction axial load, or a mechanism.
     """
-    from beams.model import check_station
 
     if not isinstance(n, (int, np.integer)) or n < 1:
         raise InputError("n", n, "must be an integer >= 1")
@@ -289,7 +288,7 @@ def solve_modes(
     K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
     axial = None
     if a != 0.0:
-        axial = _axial(model, asm, a, thrust_station, r)
+        axial = axial_condition(model, asm, a, thrust_station, r)
         K = K + axial.stiffness
     free = asm.supports.free_dofs(asm.n_dof)
     sol = eigensolve(
@@ -300,32 +299,6 @@ def solve_modes(
     Y = np.zeros_like(X)
     X[free], Y[free] = sol.vectors, sol.left_vectors
     return _result(asm, axial, sol, X, Y, tuple(sl.name for sl in model.slosh))
-
-
-def _axial(model, asm: Assembled, a: float, thrust_station, n_rigid: int) -> AxialState:
-    rhoA = model.rhoA[asm.mesh.bay]
-    if n_rigid == 0:
-        station = model.stations[-1] if thrust_station is None else thrust_station
-        return axial_state(asm, rhoA, a, station, follower=False)
-    if n_rigid == 2:
-        if a < 0:
-            raise InputError(
-                "axial_acceleration", a,
-                "must be > 0 on a free vehicle: the follower thrust at the gimbal pushes "
-                "forward (a deceleration by drag is not a follower load at the gimbal)",
-            )
-        if thrust_station is None:
-            raise InputError(
-                "thrust_station", None,
-                "a free vehicle under axial acceleration needs the station of the thrust "
-                "(engine gimbal), where the follower thrust acts",
-            )
-        return axial_state(asm, rhoA, a, thrust_station, follower=True)
-    raise ModelError(
-        f"the model keeps {n_rigid} rigid-body mode(s) under axial acceleration: a vehicle "
-        "free to pitch under a fixed-direction axial load tips over. Support it fully "
-        "(launcher) or remove every support (flight, with a follower thrust)"
-    )
 
 
 def _result(asm: Assembled, axial: AxialState | None, sol, X, Y, slosh_names) -> Modes:

@@ -74,6 +74,7 @@ from __future__ import annotations
 import importlib
 import textwrap
 from dataclasses import dataclass
+from importlib.metadata import version
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -297,8 +298,8 @@ class DeckReadBack:
 def read_back(path: str | Path) -> DeckReadBack:
     """Read a deck with pyNastran's ``read_bdf`` and compute its mass properties."""
     _pynastran()
-    from pyNastran.bdf.bdf import read_bdf
-    from pyNastran.bdf.mesh_utils.mass_properties import mass_properties
+    from pyNastran.bdf.bdf import read_bdf  # noqa: PLC0415 - optional [nastran] extra
+    from pyNastran.bdf.mesh_utils.mass_properties import mass_properties  # noqa: PLC0415 - optional [nastran] extra
 
     path = Path(path)
     if not path.is_file():
@@ -364,8 +365,8 @@ def _large_field_spring(deck: Any) -> Any:
     ``35529.794807`` becomes ``35529.79``); a slosh or joint stiffness must round-trip
     like the other cards, to 12 digits. The subclass changes only the writer.
     """
-    from pyNastran.bdf.cards.elements.springs import CELAS2
-    from pyNastran.bdf.field_writer_16 import print_card_16
+    from pyNastran.bdf.cards.elements.springs import CELAS2  # noqa: PLC0415 - optional [nastran] extra
+    from pyNastran.bdf.field_writer_16 import print_card_16  # noqa: PLC0415 - optional [nastran] extra
 
     class LargeFieldCELAS2(CELAS2):
         def write_card(self, size: int = 16, is_double: bool = False) -> str:
@@ -412,7 +413,6 @@ def _fit(text: str, width: int = 78) -> str:
 
 def _version() -> str:
     try:
-        from importlib.metadata import version
 
         return version("missile-dynamics")
     except Exception:  # not installed (source tree on the path)

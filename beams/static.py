@@ -8,8 +8,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from beams.assembly import assemble_model
+from beams.axial import axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
 from beams.loading import checked, load_vectors
+from beams.model import check_station
 from fem import static_solve, surviving_rigid_modes
 from fem.checks import finite
 
@@ -95,9 +97,6 @@ def solve_static(
     A free model (no supports) is solved with inertia relief: the loads are balanced by
     rigid-body accelerations and the deflection is measured from the mean axes.
     """
-    from beams.model import check_station
-    from beams.modes import _axial
-
     loads = checked(model, forces, moments, distributed)
     extra = list(loads.stations()) + [check_station(model, "mesh station", x) for x in stations]
     if thrust_station is not None:
@@ -109,7 +108,7 @@ def solve_static(
     k_el = asm.k_element
     a = finite("axial_acceleration", axial_acceleration)
     if a != 0.0:
-        axial = _axial(model, asm, a, thrust_station, rigid.shape[1])
+        axial = axial_condition(model, asm, a, thrust_station, rigid.shape[1])
         K = K + axial.stiffness
         k_el = k_el + axial.k_element
 

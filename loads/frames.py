@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, is_dataclass
-from typing import Any
+from typing import Any, cast
 
 
 def to_frame(rows: Sequence[Any], units: Mapping[str, str] | None = None) -> Any:
@@ -21,7 +21,7 @@ def to_frame(rows: Sequence[Any], units: Mapping[str, str] | None = None) -> Any
     except ImportError as err:  # pragma: no cover - depends on the environment
         raise ImportError("to_frame() needs pandas: pip install pandas "
                           "(or 'missile-dynamics[frames]')") from err
-    records = [asdict(r) if is_dataclass(r) else dict(r) for r in rows]
+    records = [asdict(cast(Any, r)) if is_dataclass(r) else dict(r) for r in rows]
     frame = pd.DataFrame.from_records(records)
     frame.attrs["units"] = dict(units or {})
     return frame

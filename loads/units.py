@@ -132,6 +132,9 @@ class UnitSystem:
             "kinematic_viscosity": f"{L}^2/s", "area": f"{L}^2", "volume": f"{L}^3",
             "displacement_per_rad": f"{L}^3/rad", "psd_velocity": f"({L}/s)^2 s/rad",
         }
+        if self.name == "US-in":  # its mass unit is lbf s^2/in: combine the powers of in
+            labels |= {"inertia": "lbf s^2 in", "mass_per_length": "lbf s^2/in^2",
+                       "rotary_inertia_per_length": "lbf s^2", "density": "lbf s^2/in^4"}
         if kind not in labels:
             raise InputError("quantity kind", kind, f"must be one of {sorted(labels)}")
         return labels[kind]
@@ -139,8 +142,7 @@ class UnitSystem:
     def tag(self, kind: str) -> str:
         """The label as an identifier for CSV headers and JSON keys (``"lbf_ft"``)."""
         out = self.label(kind)
-        for a, b in ((" s^2/", "s2_per_"), ("^2", "2"), ("^3", "3"), ("/", "_per_"),
-                     (" ", "_"), ("(", ""), (")", "")):
+        for a, b in (("^", ""), ("/", "_per_"), (" ", "_"), ("(", ""), (")", "")):
             out = out.replace(a, b)
         return out
 

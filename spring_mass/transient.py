@@ -30,6 +30,8 @@ from pathlib import Path
 import numpy as np
 from scipy import sparse
 from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+from scipy.optimize import brentq
 
 from fem.errors import InputError, ModelError
 from spring_mass.chain import Chain
@@ -328,7 +330,6 @@ def _substep(system, prop, phase, y, t):
 
 def _root(f, h: float) -> float:
     """First zero of f on (0, h], f(0) on the other side (brentq to ~1e-15 s)."""
-    from scipy.optimize import brentq
 
     return float(brentq(f, 0.0, h, xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
@@ -355,7 +356,6 @@ class _Propagator:
         """(Phi, G1, G2) of a step of length h."""
         hit = self._cache.pop(h, None)
         if hit is None:
-            from scipy.linalg import expm
 
             ns, nu = self.ns, self.nu
             E = expm(self.Z * h)

@@ -21,14 +21,14 @@ from loads.response.random_response import (
     upcrossing_rate,
 )
 from loads.vehicle import default_vehicle
-
-MAX_Q = FlightCondition(60.0, 350.0, 0.44, "max q")  # the default vehicle's
-DRYDEN = GustSpectrum("dryden", 3.0, 533.4)  # MIL-F-8785C at altitude, sigma 3 m/s
 from validation.cases.ground_winds import (
     miles_error_single,
     monte_carlo,
     two_mode_white,
 )
+
+MAX_Q = FlightCondition(60.0, 350.0, 0.44, "max q")  # the default vehicle's
+DRYDEN = GustSpectrum("dryden", 3.0, 533.4)  # MIL-F-8785C at altitude, sigma 3 m/s
 
 
 @pytest.mark.parametrize("zeta", [0.002, 0.01, 0.05, 0.3])

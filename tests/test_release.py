@@ -11,8 +11,8 @@ from beams.assembly import assemble_model
 from beams.loading import checked
 from fem import CoarseStepWarning
 from fem.errors import InputError
-from loads.response.recovery import LoadCase, direct
 from loads.analyses.release import launch_release
+from loads.response.recovery import LoadCase, direct
 
 L, EI, KAG, RHOA = 10.0, 1.0e7, 1.0e12, 100.0
 W = 100.0  # N/m on the forward half: its inertia-relief moment is not zero

@@ -210,8 +210,8 @@ def test_complex_damping_of_a_two_mass_oscillator_matches_closed_form(zeta):
 def test_complex_damping_assigns_each_pole_once():
     """On the default vehicle's calibrated chain no two modes share a pole (the review
     found duplicated ratios before the assignment)."""
-    from loads.vehicle.longitudinal import longitudinal_model
     from loads.vehicle import default_vehicle
+    from loads.vehicle.longitudinal import longitudinal_model
 
     chain = longitudinal_model(default_vehicle()).chain
     z = complex_damping(chain, "launcher")

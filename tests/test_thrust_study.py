@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from loads.cli import main
-from loads.vehicle.longitudinal import longitudinal_model
 from loads.analyses.thrust import release_study
+from loads.cli import main
 from loads.vehicle import default_vehicle
+from loads.vehicle.longitudinal import longitudinal_model
 
 pytestmark = pytest.mark.filterwarnings("ignore::fem.CoarseStepWarning")
 

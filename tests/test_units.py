@@ -30,8 +30,7 @@ from loads.analyses.shock import shock_analysis
 from loads.analyses.thrust import release_study
 from loads.cli import main
 from loads.units import unit_system
-from loads.vehicle import default_vehicle_path, load_vehicle
-from loads.vehicle import schema
+from loads.vehicle import default_vehicle_path, load_vehicle, schema
 
 RTOL = 1e-7
 

@@ -144,10 +144,10 @@ def test_a_folder_is_not_a_vehicle_file(tmp_path):
 
 
 def test_text_is_not_a_number_in_the_api():
-    with pytest.raises(InputError, match=r"EI = \['2e9'\]: must be an array of real numbers, "
-                                         "not text"):
+    with pytest.raises(InputError, match="EI = '2e9': must be a number, not str"):
         StickModel.uniform(length=10.0, n_elements=4, EI="2e9", KAG=1e8, rhoA=1.0)
-    with pytest.raises(InputError, match="EI"):
+    with pytest.raises(InputError, match=r"EI = \['2e9', 1.0\]: must be an array of real "
+                                         "numbers, not text"):
         StickModel(stations=[0.0, 1.0, 2.0], EI=["2e9", 1.0], KAG=1.0, rhoA=1.0, rhoI=0.0)
     tank = default_vehicle().tanks[0]
     with pytest.raises(InputError, match="radius = '1.45'"):
@@ -216,3 +216,13 @@ def test_check_exits_2_with_one_line(tmp_path, capsys, case):
     assert main(["check", "--vehicle", str(edited(tmp_path, old, new))]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and message in err and err.count("\n") == 1
+
+
+def test_readme_documents_every_table_and_key():
+    """The README's vehicle-format section is the schema's own rendering."""
+    from loads.vehicle.schema import reference
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    begin = readme.index("<!-- vehicle-format: generated")
+    body = readme[readme.index("\n", begin) + 1:readme.index("<!-- vehicle-format: end -->")]
+    assert body == reference()

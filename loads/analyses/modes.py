@@ -23,9 +23,9 @@ from loads.vehicle import Configuration, Vehicle
 
 @dataclass(frozen=True)
 class ModeRow:
-    """One mode: frequency (Hz; round-off for a rigid-body mode), kind, generalized mass at unit nose deflection (mass;
-    None where the nose does not move), effective mass (mass) and its share of the
-    total, share of strain energy in slosh springs."""
+    """One mode: frequency (Hz; round-off for a rigid-body mode), kind, generalized mass
+    at unit nose deflection (mass; None where the nose does not move), effective mass
+    (mass) and its share of the total, share of strain energy in slosh springs."""
 
     mode: int
     frequency_hz: float

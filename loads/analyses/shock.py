@@ -128,8 +128,7 @@ def shock_analysis(vehicle: Vehicle, options: ShockOptions | None = None,
     modes = cfg.modes(opts.n_modes)
     gamma = base_participation(cfg.model, modes, (cfg.thrust_station,))
     rate = opts.sample_rate or sample_rate_for(modes, opts.duration)
-    assert vehicle.gravity is not None
-    rec = half_sine(opts.peak_g, opts.duration, rate, vehicle.gravity)
+    rec = half_sine(opts.peak_g, opts.duration, rate, vehicle.g)
     summary, bounds, exact = conservatism(modes, gamma, rec, opts.zeta)
     f = np.geomspace(0.2 * modes.frequency.min(), 3.0 * modes.frequency.max(), 200)
     spec = {k: shock_spectra.srs(rec.acceleration, rec.sample_rate, f, zeta=opts.zeta,

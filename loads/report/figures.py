@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from numpy.typing import ArrayLike
 
 from loads.report.output import Figure as SavedFigure
 from loads.units import UnitSystem
@@ -42,7 +43,7 @@ def station_axis(ax: Axes, units: UnitSystem) -> None:
     ax.set_xlabel(f"station x from the nose ({units.length})")
 
 
-def scale_of(units: UnitSystem, kind: str, *values: np.ndarray) -> tuple[float, str]:
+def scale_of(units: UnitSystem, kind: str, *values: ArrayLike) -> tuple[float, str]:
     """``(divisor, label)`` that prints ``values`` of ``kind`` with a fitting prefix."""
     peak = max((float(np.nanmax(np.abs(v))) for v in values if np.size(v)), default=0.0)
     return units.scaled(kind, peak)

@@ -57,6 +57,7 @@ sqrt(kg) m), so ``G`` is in (N)^2 / kg per unit input PSD.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -428,7 +429,7 @@ def peak_factor(rate: np.ndarray | float, exposure_time: float,
     if not (np.isfinite(exposure_time) and exposure_time > 0):
         raise InputError("exposure_time", exposure_time, "must be finite and > 0")
     nt = np.asarray(rate, float) * exposure_time
-    if np.any(~np.isfinite(nt)) or np.any(nt < np.e):
+    if np.any(~np.isfinite(nt)) or np.any(nt < math.e):
         raise InputError("rate * exposure_time", float(np.min(nt)),
                          "must be >= e (fewer than ~3 cycles: the asymptotic peak factor "
                          "does not apply)")

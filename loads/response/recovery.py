@@ -42,11 +42,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from beams.assembly import Assembled, assemble_model
-from beams.conventions import node_section
+from beams.axial import axial_condition
+from beams.conventions import node_section, section_loads
 from beams.loading import LateralLoads, checked, load_vectors
 from beams.model import StickModel
 from beams.modes import Modes
-from fem import solve_modal
+from fem import newmark, solve_modal, surviving_rigid_modes
 from fem.errors import InputError, ModelError
 from fem.transient import uniform_step
 
@@ -296,17 +297,14 @@ def direct(system: ModalSystem, case: LoadCase, zeta, x0=None, v0=None) -> Trans
     ``k d + m a - f`` in equilibrium, as the modal loads are. ``x0``, ``v0``: initial DOF
     vectors (default rest). Newmark's period error ``(w dt)^2 / 12`` sets the step.
     """
-    from beams.conventions import section_loads
-    from beams.modes import _axial
-    from fem import newmark, surviving_rigid_modes
-
     _check_case(system, case)
     md, model, asm = system.modes, system.model, system.assembled
     K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
     k_el = asm.k_element
     if system.axial_acceleration != 0.0:
         n_rigid = surviving_rigid_modes(asm.rigid_body, asm.supports).shape[1]
-        axial = _axial(model, asm, system.axial_acceleration, system.thrust_station, n_rigid)
+        axial = axial_condition(model, asm, system.axial_acceleration, system.thrust_station,
+                                n_rigid)
         K, k_el = K + axial.stiffness, k_el + axial.k_element
     el = system.elastic
     z = np.broadcast_to(np.asarray(zeta, float), (el.stop - el.start,))

@@ -104,6 +104,7 @@ import numpy as np
 from scipy import signal as sps
 
 from fem.errors import InputError, ModelError
+from fem.export import write_table_csv
 from fem.transient import ModalTransient, uniform_step
 
 if TYPE_CHECKING:
@@ -191,13 +192,12 @@ class ShockSpectrum:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`table` to CSV."""
-        from fem.export import write_table_csv
 
         return write_table_csv(path, self.table())
 
     def plot(self, label: str = "") -> Figure:
         """Maximax, primary and residual spectra on log-log axes."""
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # noqa: PLC0415 - pyplot only for interactive plots
 
         fig, ax = plt.subplots(figsize=(6.5, 4.2))
         ax.loglog(self.frequency, self.maximax, color="k", lw=1.8, label="maximax")

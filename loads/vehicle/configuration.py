@@ -84,10 +84,9 @@ def configuration(vehicle: Vehicle, config: str = "flight", time: float = 0.0
     mass = model.mass_properties().mass
     if launcher is not None and config == "launcher":
         model = model.add_spring(launcher.x, launcher.lateral, launcher.rotational)
-        accel, station, label = vehicle.gravity, launcher.x, "launcher (lift-off)"
+        accel, station, label = vehicle.g, launcher.x, "launcher (lift-off)"
     else:
         accel, station, label = stage.thrust / mass, stage.gimbal, f"flight t={time:g} s"
-    assert accel is not None  # the vehicle resolves its gravity on construction
     return Configuration(label=label, config=config, time=time, model=model,
                          axial_acceleration=accel, thrust_station=station, mass=mass,
                          slosh_frequency=slosh_f)
@@ -97,8 +96,7 @@ def _acceleration(vehicle: Vehicle, config: str, stage: Stage,
                   propellant: dict[str, float]) -> float:
     """Axial acceleration that sets the slosh springs: g on the pad, T/m in flight."""
     if config == "launcher":
-        assert vehicle.gravity is not None
-        return vehicle.gravity
+        return vehicle.g
     dry = _stick(vehicle, stage.aft_station, {k: 0.0 for k in propellant}, 1.0)[0]
     return stage.thrust / (dry.mass_properties().mass + sum(propellant.values()))
 

@@ -114,7 +114,7 @@ def longitudinal_model(vehicle: Vehicle, damped: bool = True) -> LongitudinalMod
         base=names[_nearest(nodes, launcher.x)],
         launcher_stiffness=launcher.axial,
         thrust_node=names[_nearest(nodes, stage.gimbal)],
-        gravity=vehicle.gravity,
+        gravity=vehicle.g,
         name=vehicle.name,
     )
     curve = ThrustCurve.raised_cosine(stage.thrust, lon.rise_time)

@@ -27,6 +27,7 @@ from fem.errors import InputError
 from loads.environment.flight_condition import FlightCondition
 from loads.options import Options
 from loads.units import SI, UnitSystem
+from loads.vehicle.configuration import configuration
 from loads.vehicle.control import ControlSystem
 
 if TYPE_CHECKING:
@@ -322,11 +323,11 @@ class Vehicle:
         object.__setattr__(self, "stages", tuple(sorted(self.stages, key=lambda s: s.ignition)))
         object.__setattr__(self, "flight_times", tuple(
             checks.non_negative(f"flight_times[{i}]", t) for i, t in enumerate(self.flight_times)))
-        for name, kind in (("launcher", Launcher), ("longitudinal", Longitudinal),
+        for name, part in (("launcher", Launcher), ("longitudinal", Longitudinal),
                            ("control", ControlSystem)):
             val = getattr(self, name)
-            if val is not None and not isinstance(val, kind):
-                raise InputError(name, type(val).__name__, f"must be a {kind.__name__} or None")
+            if val is not None and not isinstance(val, part):
+                raise InputError(name, type(val).__name__, f"must be a {part.__name__} or None")
         _check_assembly(self)
 
     # --- the flight sequence -------------------------------------------------------
@@ -358,9 +359,14 @@ class Vehicle:
         """The stick model and axial condition on the ``"launcher"`` (lift-off, gravity,
         launcher springs) or in ``"flight"`` at ``time`` s (free-free, follower thrust).
         See :func:`loads.vehicle.configuration.configuration`."""
-        from loads.vehicle.configuration import configuration
 
         return configuration(self, config, time)
+
+    @property
+    def g(self) -> float:
+        """Standard gravity in the vehicle's units (``gravity`` as resolved)."""
+        assert self.gravity is not None  # resolved on construction
+        return self.gravity
 
     # --- settings ------------------------------------------------------------------
 
@@ -477,11 +483,11 @@ def _check_assembly(v: Vehicle) -> None:
             raise InputError(f"{wb} top", b0, f"overlaps {wa} (bottom {a1:g})")
     if v.launcher is not None:
         _on("[launcher] x", v.launcher.x, x0, x1)
-    for i, t in enumerate(v.flight_times):
+    for i, time in enumerate(v.flight_times):
         try:
-            v.stage_at(t)
+            v.stage_at(time)
         except InputError as err:
-            raise InputError(f"[analysis] flight_times[{i}]", t, err.expected) from None
+            raise InputError(f"[analysis] flight_times[{i}]", time, err.expected) from None
     names = [c.name for c in v.flight_conditions]
     for i, c in enumerate(v.flight_conditions):
         where = item_label("flight_condition", i, c.name)

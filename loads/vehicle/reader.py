@@ -91,20 +91,20 @@ def load_vehicle(path: str | Path) -> Vehicle:
     analysis = r.keys(doc.get("analysis", {}), schema.ANALYSIS, "[analysis]")
     settings = tuple(r.build(f"[analysis.{name}]", _options(name), **value)
                      for name, value in analysis.items() if name != "flight_times")
-    parts = dict(stages=items("stage", schema.STAGE, Stage),
-                 masses=items("mass", schema.MASS, PointItem),
-                 joints=items("joint", schema.JOINT, JointItem),
-                 tanks=items("tank", schema.TANK, Tank),
-                 flight_conditions=items("flight_condition", schema.FLIGHT_CONDITION,
-                                         FlightCondition),
-                 control=_control(r, doc.get("control")))
+    stages = items("stage", schema.STAGE, Stage)
+    masses = items("mass", schema.MASS, PointItem)
+    joints = items("joint", schema.JOINT, JointItem)
+    tanks = items("tank", schema.TANK, Tank)
+    conditions = items("flight_condition", schema.FLIGHT_CONDITION, FlightCondition)
+    control = _control(r, doc.get("control"))
     try:
         vehicle = Vehicle(
-            name=head["name"] or path.stem, table=table, units=units,
+            name=head["name"] or path.stem, table=table, units=units, stages=stages,
             elements_per_bay=head["elements_per_bay"], gravity=head["gravity"],
-            launcher=launcher, longitudinal=longitudinal,
+            masses=masses, joints=joints, tanks=tanks, launcher=launcher,
+            longitudinal=longitudinal, control=control, flight_conditions=conditions,
             flight_times=tuple(analysis["flight_times"]), settings=settings,
-            source=Source(path, text, csv_path, csv_text), **parts)
+            source=Source(path, text, csv_path, csv_text))
     except InputError as err:
         raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
     return vehicle

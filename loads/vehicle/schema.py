@@ -8,11 +8,13 @@ of every file written before the key existed).
 
 from __future__ import annotations
 
+import re
 import typing
 from dataclasses import MISSING, dataclass, fields
 from typing import Any, Literal
 
 from loads.options import ANALYSIS_OPTIONS, Options
+from loads.units import unit_system
 
 FORMAT_VERSION = 1
 
@@ -84,12 +86,15 @@ def options_table(cls: type[Options]) -> Table:
             kind: Type = "text"
             choices = typing.get_args(base)
         else:
-            kind = {float: "number", int: "integer", bool: "bool", str: "text"}[base]
+            kind = typing.cast(Type, {float: "number", int: "integer", bool: "bool",
+                                      str: "text"}[base])
         default = None if f.default is MISSING else f.default
         keys.append(Key(f.name, kind, f.metadata.get("unit"), default,
                         f.metadata.get("help", ""), choices))
+    para = " ".join((cls.__doc__ or "").strip().split("\n\n")[0].split())
+    doc = re.split(r"\.\s+(?=[A-Z`])", para.split(": ", 1)[-1], maxsplit=1)[0].rstrip(".")
     return Table(cls.analysis.replace("-", "_"), False, tuple(keys),
-                 (cls.__doc__ or "").strip().split("\n")[0])
+                 f"options of `missile-dynamics {cls.analysis}`: {doc}")
 
 
 VEHICLE = Table("vehicle", False, (
@@ -223,19 +228,21 @@ CSV_COLUMNS: tuple[tuple[str, str | None, str], ...] = (
 def reference() -> str:
     """The format as Markdown: one table per TOML table, then the CSV columns; units as
     SI / US-ft / US-in labels."""
-    from loads.units import unit_system
 
     systems = [unit_system(n) for n in ("SI", "US-ft", "US-in")]
 
     def unit(kind: str | None) -> str:
-        return "-" if kind is None else " / ".join(s.label(kind) for s in systems)
+        if kind is None:
+            return "-"
+        labels = [s.label(kind) for s in systems]
+        return labels[0] if len(set(labels)) == 1 else " / ".join(labels)
 
     def default(k: Key) -> str:
         if k.required:
             return "**required**"
         if isinstance(k.default, Described):
             return str(k.default)
-        return "none" if k.default is None else f"`{_toml(k.default)}`"
+        return "none (see meaning)" if k.default is None else f"`{_toml(k.default)}`"
 
     out = []
     for t in _flat(TABLES):
