@@ -29,7 +29,8 @@ def chain() -> Chain:
     nodes = [(f"n{i}", (i + 0.5) * h, RHOA * h) for i in range(N)]
     springs = [(f"n{i}", f"n{i + 1}", EA / h) for i in range(N - 1)]
     return Chain.build(
-        nodes, springs, base=f"n{N - 1}", launcher_stiffness=EA / (h / 2), thrust_node=f"n{N - 1}"
+        nodes, springs, base=f"n{N - 1}", launcher_stiffness=EA / (h / 2), thrust_node=f"n{N - 1}",
+        gravity=9.80665,  # SI example
     )
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import typing
 from dataclasses import MISSING, fields
@@ -24,6 +25,7 @@ from loads.report.check import check_output
 from loads.report.html import run_report
 from loads.report.output import Output
 from loads.report.sections import ANALYSES, REPORT_ANALYSES
+from loads.units import SI
 from loads.vehicle import vehicle_from
 
 
@@ -55,7 +57,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(title="analyses", metavar="<analysis>")
     for a in ANALYSES.values():
         s = sub.add_parser(a.name, help=_first_line(a.options),
-                           description=(a.options.__doc__ or "").strip())
+                           description=_plain(a.options.__doc__ or ""))
         _common(s)
         _option_flags(s, a.options)
         s.set_defaults(run=_analysis, analysis=a.name)
@@ -109,7 +111,14 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _first_line(cls: type[Options]) -> str:
-    return (cls.__doc__ or "").strip().split("\n")[0].split(": ", 1)[-1].rstrip(".")
+    """The first sentence of an options class's docstring, after its ``name:``."""
+    text = _plain(cls.__doc__ or "").split(": ", 1)[-1]
+    return re.split(r"\.\s+(?=[A-Z])", text, maxsplit=1)[0].rstrip(".")
+
+
+def _plain(doc: str) -> str:
+    """A docstring without its reST markup (``code``, :class:`name`)."""
+    return re.sub(r":\w+:`~?([^`]+)`", r"\1", " ".join(doc.split()).replace("``", ""))
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -136,14 +145,17 @@ def _option_flags(p: argparse.ArgumentParser, cls: type[Options], prefix: str = 
         base = hint if typing.get_origin(hint) is Literal or not args else args[0]
         default = None if f.default is MISSING else f.default
         unit = f.metadata.get("unit")
-        help_ = f.metadata.get("help", "") + (f", in the vehicle's {unit} unit"
-                                              .replace("_", " ") if unit else "")
+        if unit in ("time", "frequency"):  # the same in every unit system
+            help_ = f.metadata.get("help", "") + f" ({SI.label(unit)})"
+        else:
+            help_ = f.metadata.get("help", "") + (
+                f", in the vehicle's {unit.replace('_', ' ')} unit" if unit else "")
         if default is not None:
             help_ += f" (default {default})"
         dest = f"{prefix.replace('-', '_')}__{f.name}" if prefix else f"opt__{f.name}"
         if base is bool:
-            p.add_argument(*flags, dest=dest, action="store_const", const=True, default=None,
-                           help=help_)
+            p.add_argument(*flags, dest=dest, action=argparse.BooleanOptionalAction,
+                           default=None, help=help_)
         elif typing.get_origin(base) is Literal:
             p.add_argument(*flags, dest=dest, choices=typing.get_args(base), default=None,
                            help=help_)

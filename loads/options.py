@@ -283,9 +283,9 @@ class ShockOptions(Options):
 class FlightOptions(Options):
     """``flight``: the coupled in-flight model (seed 001 secs. 2-4) at one of the
     vehicle's ``[[flight_condition]]`` (default: the first), with its time, velocity or
-    density overridden where given. ``gust_amplitude`` None: 30 ft/s in the vehicle's
-    units; ``gust_length`` None: the length that makes the gust last one period of the
-    first bending mode; turbulence None: MIL-F-8785C Dryden, 3 m/s, 1750 ft."""
+    density overridden where given. Defaults left None: a 30 ft/s gust amplitude in the
+    vehicle's units, the gust length that makes the gust last one period of the first
+    bending mode, MIL-F-8785C Dryden turbulence of 3 m/s and 1750 ft."""
 
     analysis: typing.ClassVar[str] = "flight"
 

@@ -61,7 +61,8 @@ class Chain:
     base : the node resting on the launcher spring.
     launcher_stiffness : ``K0`` (N/m), > 0.
     thrust_node : the node where the thrust acts (the engine mount).
-    gravity : m/s^2, the standard value unless given.
+    gravity : standard gravity in the model's units (no default: the core packages
+        assume no unit system).
     """
 
     mass: np.ndarray
@@ -71,8 +72,8 @@ class Chain:
     base: int
     launcher_stiffness: float
     thrust_node: int
+    gravity: float
     dashpots: tuple[Dashpot, ...] = ()
-    gravity: float = 9.80665
     name: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
@@ -144,7 +145,8 @@ class Chain:
         launcher_stiffness: float,
         thrust_node: str,
         dashpots: Sequence[tuple[str, str, float]] = (),
-        gravity: float = 9.80665,
+        *,
+        gravity: float,
         name: str = "",
     ) -> Chain:
         """From named nodes ``(name, station, mass)`` and connections

@@ -76,7 +76,7 @@ class Transient:
     phases: tuple[tuple[float, float, str], ...]
     spring_names: tuple[str, ...]
     spring_stations: np.ndarray
-    gravity: float = 9.80665
+    gravity: float
 
     @property
     def load_factor(self) -> np.ndarray:

@@ -130,3 +130,18 @@ def test_report_renders_in_headless_chromium(report):
     assert m is not None, dom[:500]
     assert m.group(1) == m.group(2) and int(m.group(2)) >= 3
     assert "Launch in a wind" in dom
+
+
+def test_report_section_options_reach_the_analysis(tmp_path, capsys):
+    import json
+
+    assert main(["report", "--sections", "release", "--release-zeta", "0.05",
+                 "--release-n-modes", "4", "--out", str(tmp_path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    (sec,) = data["sections"]
+    assert sec["status"] == "ok"
+    assert sec["command"] == "missile-dynamics release --vehicle " + str(
+        default_vehicle().source.path) + " --zeta 0.05 --n-modes 4"
+    assert (tmp_path / "release" / "release.png").is_file()
+    text = (tmp_path / "report.html").read_text()
+    assert "zeta=0.05" in text

@@ -9,8 +9,10 @@ from spring_mass.damping import calibrate_dashpots, complex_damping
 from spring_mass.thrust import Release, ThrustCurve
 from spring_mass.transient import simulate
 
+G = 9.80665  # the examples are SI: standard gravity, m/s^2
 
-def rod(n, L=30.0, EA=3e9, rhoA=3000.0, gravity=9.80665, k0=None):
+
+def rod(n, L=30.0, EA=3e9, rhoA=3000.0, gravity=G, k0=None):
     """Uniform rod as n lumped masses at element centres, the aft one on the launcher
     spring. With k0 = EA/(h/2) the launcher spring is the half element to a fixed end."""
     h = L / n
@@ -116,14 +118,17 @@ def test_dashpot_calibration_refinement_reaches_targets():
 
 def test_bad_inputs():
     with pytest.raises(InputError, match="mass"):
-        Chain.build([("a", 0.0, -1.0), ("b", 1.0, 1.0)], [("a", "b", 1.0)], "b", 1.0, "b")
+        Chain.build([("a", 0.0, -1.0), ("b", 1.0, 1.0)], [("a", "b", 1.0)], "b", 1.0, "b",
+                    gravity=G)
     with pytest.raises(InputError, match="spring"):
-        Chain.build([("a", 0.0, 1.0), ("b", 1.0, 1.0)], [("a", "b", 0.0)], "b", 1.0, "b")
+        Chain.build([("a", 0.0, 1.0), ("b", 1.0, 1.0)], [("a", "b", 0.0)], "b", 1.0, "b",
+                    gravity=G)
     with pytest.raises(InputError, match="launcher_stiffness"):
-        Chain.build([("a", 0.0, 1.0), ("b", 1.0, 1.0)], [("a", "b", 1.0)], "b", -1.0, "b")
+        Chain.build([("a", 0.0, 1.0), ("b", 1.0, 1.0)], [("a", "b", 1.0)], "b", -1.0, "b",
+                    gravity=G)
     with pytest.raises(ModelError, match="not connected"):
         Chain.build([("a", 0.0, 1.0), ("b", 1.0, 1.0), ("c", 2.0, 1.0)], [("a", "b", 1.0)],
-                    "b", 1.0, "b")
+                    "b", 1.0, "b", gravity=G)
     with pytest.raises(InputError, match="increase"):
         ThrustCurve(np.array([0.0, 1.0, 0.5]), np.array([0.0, 1.0, 2.0]))
     with pytest.raises(InputError, match="never reached"):
@@ -192,7 +197,8 @@ def test_lift_off_and_touch_down_are_located_exactly():
 
 def two_mass(c, k=1e6, m1=300.0, m2=700.0):
     return Chain.build([("f", 0.0, m1), ("a", 1.0, m2)], [("f", "a", k)], base="a",
-                       launcher_stiffness=1e8, thrust_node="a", dashpots=[("f", "a", c)])
+                       launcher_stiffness=1e8, thrust_node="a", dashpots=[("f", "a", c)],
+                       gravity=G)
 
 
 @pytest.mark.parametrize("zeta", [0.05, 0.5, 2.5])
@@ -232,11 +238,12 @@ def test_dashpot_refinement_keeps_its_best_and_warns_when_it_stalls():
 
 def test_chain_orientation_and_dashpot_rules():
     with pytest.raises(InputError, match="fwd node"):
-        Chain.build([("f", 0.0, 1.0), ("a", 1.0, 1.0)], [("a", "f", 1.0)], "a", 1.0, "a")
+        Chain.build([("f", 0.0, 1.0), ("a", 1.0, 1.0)], [("a", "f", 1.0)], "a", 1.0, "a",
+                    gravity=G)
     with pytest.raises(InputError, match="parallel"):
         Chain.build([("f", 0.0, 1.0), ("m", 0.5, 1.0), ("a", 1.0, 1.0)],
                     [("f", "m", 1.0), ("m", "a", 1.0)], "a", 1.0, "a",
-                    dashpots=[("f", "a", 1.0)])
+                    dashpots=[("f", "a", 1.0)], gravity=G)
     with pytest.raises(InputError, match="thrust\\[0\\]"):
         ThrustCurve(np.array([0.05, 0.3]), np.array([1e5, 2e5]))
 

@@ -45,6 +45,7 @@ from loads.analyses.ground_wind import (
     wind_profile,
 )
 from loads.environment.wind import WindLoading, wind_loading
+from loads.frames import to_frame
 from loads.options import GroundWindOptions, ReleaseOptions, merged
 from loads.response.recovery import (
     LoadCase,
@@ -148,6 +149,21 @@ class LaunchStudy:
             raise InputError("start/zeta", (start, zeta),
                              f"was not run; runs: {sorted(self.responses)}") from None
 
+    def to_frame(self, stations: np.ndarray | None = None) -> Any:
+        """:meth:`envelope_table` as a pandas DataFrame: one column per start, damping
+        and mode count N."""
+        flat = []
+        for row in self.envelope_table(stations):
+            out = {k: v for k, v in row.items() if not isinstance(v, list)}
+            for k, v in row.items():
+                if isinstance(v, list):
+                    out |= {f"{k}, N={n + 1}": p for n, p in enumerate(v)}
+            flat.append(out)
+        u = self.units
+        moment = u.label("moment") if u else ""
+        return to_frame(flat, {k: moment for k in flat[0] if k != "station"}
+                        | {"station": u.length if u else ""})
+
     def envelope_table(self, stations: np.ndarray | None = None) -> list[dict]:
         """One row per station (default: the bay boundaries): pre-release moment, its
         expansion in all kept modes, and the peak post-release moment of every start
@@ -222,9 +238,11 @@ def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
 
 
 def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: float = 0.0,
-                   thrust_station: float | None = None, n_modes: int = 8,
+                   thrust_station: float | None = None,
+                   n_modes: int = ReleaseOptions().n_modes,
                    dampings: tuple[float, ...] = (0.0, SEED_DAMPING),
-                   constrained_modes: int = 3, duration: float | None = None,
+                   constrained_modes: int = ReleaseOptions().constrained_modes,
+                   duration: float | None = None,
                    dt: float | None = None, wind: WindLoading | None = None,
                    swing_amplitudes: np.ndarray | None = None) -> LaunchStudy:
     """Release of a supported stick model bent by steady ``loads`` that keep acting.

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from fem.errors import ModelError
 from loads.campaign.spec import Case
 from loads.campaign.store import Record
+from loads.frames import to_frame
 
 
 @dataclass(frozen=True)
@@ -43,6 +45,10 @@ class Envelope:
     max_case: tuple[str, ...]
     min_case: tuple[str, ...]
     cases: tuple[str, ...] = ()
+
+    def to_frame(self) -> Any:
+        """:meth:`rows` as a pandas DataFrame (``attrs["units"]``: the quantity kind)."""
+        return to_frame(self.rows(), {"maximum": self.kind, "minimum": self.kind})
 
     def rows(self) -> list[EnvelopeRow]:
         return [EnvelopeRow(float(x), float(a), ca, float(b), cb)

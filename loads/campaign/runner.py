@@ -19,6 +19,7 @@ from fem.errors import InputError
 from loads.campaign.cases import ANALYSES, CaseOutput
 from loads.campaign.spec import Campaign, Case
 from loads.campaign.store import Record, case_key, package_version, read_record, write_record
+from loads.frames import to_frame
 from loads.vehicle import Vehicle
 
 
@@ -56,6 +57,22 @@ class CampaignResult:
 
     def ok(self) -> list[tuple[Case, Record]]:
         return [(c, r) for c, r in self.entries() if r.ok]
+
+    def to_frame(self) -> Any:
+        """One row per case: name, analysis, status, error, compute time, parameters and
+        scalars, as a pandas DataFrame (``attrs["units"]``: each scalar's quantity kind
+        in the vehicle's units)."""
+        u = self.campaign.vehicle.units
+        rows, units = [], {"elapsed_s": "s"}
+        for c, r in self.entries():
+            row = {"case": c.name, "analysis": c.analysis, "status": r.status,
+                   "error": r.error, "elapsed_s": r.elapsed_s, **c.parameters}
+            for s in r.output.scalars:
+                row[s.name] = s.value
+                if s.kind:
+                    units[s.name] = u.label(s.kind)
+            rows.append(row)
+        return to_frame(rows, units)
 
 
 def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,

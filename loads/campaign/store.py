@@ -13,24 +13,16 @@ import json
 import os
 import tempfile
 from dataclasses import dataclass
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
 from loads.campaign.cases import CaseOutput
 from loads.campaign.spec import Case
 from loads.vehicle import Vehicle
+from loads.version import package_version
 
 #: Bump when the stored record layout changes (old records are then recomputed).
 STORE_FORMAT = 2
-
-
-def package_version() -> str:
-    """The installed package version ("source" when run from a source tree)."""
-    try:
-        return version("missile-dynamics")
-    except PackageNotFoundError:
-        return "source"
 
 
 @dataclass(frozen=True)

@@ -105,10 +105,12 @@ from loads.vehicle.control import Actuator, ControlSystem
 if TYPE_CHECKING:
     from loads.vehicle import Vehicle
 
-#: Modal damping ratios in flight by default (the one place: :class:`FlightOptions`):
-#: bending (seed: 0.5-1 % of critical) and slosh (ring-baffled tanks, about 1 %).
+#: Defaults from the one registry (:class:`loads.options.FlightOptions`): modal damping in
+#: flight, bending (seed: 0.5-1 % of critical) and slosh (ring-baffled tanks, ~1 %), and
+#: the elastic modes kept.
 BENDING_ZETA = FlightOptions().bending_zeta
 SLOSH_ZETA = FlightOptions().slosh_zeta
+N_MODES = FlightOptions().n_modes
 
 
 @dataclass(frozen=True)
@@ -266,7 +268,7 @@ def engine_of(model: StickModel, gimbal: float, aft: float) -> tuple[float, floa
 
 
 def flight_model(vehicle: Vehicle, condition: FlightCondition | None = None,
-                 control: ControlSystem | None = None, n_modes: int = 10,
+                 control: ControlSystem | None = None, n_modes: int = N_MODES,
                  bending_zeta: float = BENDING_ZETA, slosh_zeta: float = SLOSH_ZETA,
                  stations=()) -> FlightModel:
     """Build the coupled model of ``vehicle`` at ``condition`` (default: the vehicle's
@@ -303,7 +305,7 @@ def aero_patterns(model: StickModel, q: float) -> tuple[list[dict], np.ndarray, 
 
 
 def build(model: StickModel, thrust: float, gimbal: float, condition: FlightCondition,
-          control: ControlSystem, n_modes: int = 10, bending_zeta: float = BENDING_ZETA,
+          control: ControlSystem, n_modes: int = N_MODES, bending_zeta: float = BENDING_ZETA,
           slosh_zeta: float = SLOSH_ZETA, stations=(), label: str = "") -> FlightModel:
     """:func:`flight_model` on a given free-free stick model (engines a point mass aft
     of ``gimbal``), total ``thrust``."""

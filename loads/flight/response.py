@@ -46,6 +46,7 @@ from loads.environment.gusts import discrete_gust
 from loads.environment.spectra import GustSpectrum
 from loads.flight.actuator import RateDamping
 from loads.flight.model import FlightModel
+from loads.options import FlightOptions
 from loads.response.random_response import frequency_grid
 from loads.response.recovery import ModalHistory, acceleration_terms
 
@@ -97,7 +98,8 @@ class GustTimeResponse:
 
 
 def gust_response(model: FlightModel, shape: str, amplitude: float, length: float,
-                  duration: float = 4.0, dt: float | None = None) -> GustTimeResponse:
+                  duration: float = FlightOptions().gust_duration, dt: float | None = None
+                  ) -> GustTimeResponse:
     """Closed-loop time response to a discrete gust of ``shape`` (``"1-cosine"`` or
     ``"triangular"``), velocity ``amplitude`` and ``length``, over ``duration`` s.
 

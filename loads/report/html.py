@@ -23,11 +23,11 @@ from typing import Any
 
 from tqdm.auto import tqdm
 
-from loads.campaign.store import package_version
 from loads.options import Options
 from loads.report.output import Output
 from loads.report.sections import REPORT_ANALYSES, Section, command_line, standard_sections
 from loads.vehicle import Vehicle
+from loads.version import package_version
 
 
 @dataclass(frozen=True)

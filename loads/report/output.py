@@ -36,6 +36,9 @@ class Table:
     columns: tuple[Column, ...]
     rows: tuple[tuple[Any, ...], ...]
     note: str = ""
+    #: Numbers below this fraction of their column's largest magnitude are round-off of
+    #: a zero (the moment at a free end) and print as 0.
+    round_off: float = 1e-9
 
     def cell(self, j: int, value: Any) -> str:
         if isinstance(value, str):
@@ -46,14 +49,24 @@ class Table:
             return str(value)
         fmt = self.columns[j].fmt
         if isinstance(value, float) and fmt:
+            if abs(value) < self.round_off * self._scale(j):
+                value = 0.0
             text = format(value, fmt)
             return format(0.0, fmt) if float(text) == 0.0 else text  # never "-0.0"
         return format(value, fmt) if fmt else str(value)
 
+    def _scale(self, j: int) -> float:
+        vals = [abs(r[j]) for r in self.rows if isinstance(r[j], float) and math.isfinite(r[j])]
+        return max(vals, default=0.0)
+
+    def body(self) -> list[list[str]]:
+        """The formatted cells."""
+        return [[self.cell(j, v) for j, v in enumerate(r)] for r in self.rows]
+
     def text(self) -> str:
         """Fixed-width text with a heading line (units in parentheses)."""
         heads = [c.heading for c in self.columns]
-        body = [[self.cell(j, v) for j, v in enumerate(r)] for r in self.rows]
+        body = self.body()
         widths = [max([len(h)] + [len(b[j]) for b in body]) for j, h in enumerate(heads)]
         first_text = [all(isinstance(r[j], str) for r in self.rows) for j in range(len(heads))]
 
@@ -70,8 +83,8 @@ class Table:
         e = html.escape
         head = "".join(f"<th>{e(c.heading)}</th>" for c in self.columns)
         rows = "".join("<tr>" + "".join(
-            f"<td{'' if isinstance(v, str) else ' class=num'}>{e(self.cell(j, v))}</td>"
-            for j, v in enumerate(r)) + "</tr>" for r in self.rows)
+            f"<td{'' if isinstance(v, str) else ' class=num'}>{e(c)}</td>"
+            for v, c in zip(r, b)) + "</tr>" for r, b in zip(self.rows, self.body()))
         note = f"<p class='note'>{e(self.note)}</p>" if self.note else ""
         return (f"<table><caption>{e(self.caption)}</caption><thead><tr>{head}</tr></thead>"
                 f"<tbody>{rows}</tbody></table>{note}")

@@ -22,6 +22,7 @@ from beams.modes import Modes
 from beams.slosh import cylindrical_tank_slosh
 from fem import checks
 from fem.errors import InputError
+from loads.options import ModesOptions
 
 if TYPE_CHECKING:
     from loads.vehicle.model import Stage, Vehicle
@@ -59,8 +60,9 @@ class Configuration:
     mass: float
     slosh_frequency: dict[str, float] = field(default_factory=dict)
 
-    def modes(self, n: int = 12) -> Modes:
-        """Modes of this configuration (axial load included)."""
+    def modes(self, n: int = ModesOptions().n_modes) -> Modes:
+        """The lowest ``n`` modes of this configuration (rigid-body modes included and
+        first), axial load included."""
         return self.model.modes(n, axial_acceleration=self.axial_acceleration,
                                 thrust_station=self.thrust_station)
 

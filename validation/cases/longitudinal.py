@@ -137,7 +137,8 @@ def rod(n: int, L: float = 30.0, EA: float = 3e9, rhoA: float = 3000.0) -> Chain
     nodes = [(f"n{i}", (i + 0.5) * h, rhoA * h) for i in range(n)]
     springs = [(f"n{i}", f"n{i + 1}", EA / h) for i in range(n - 1)]
     return Chain.build(
-        nodes, springs, base=f"n{n - 1}", launcher_stiffness=EA / (h / 2), thrust_node=f"n{n - 1}"
+        nodes, springs, base=f"n{n - 1}", launcher_stiffness=EA / (h / 2), thrust_node=f"n{n - 1}",
+        gravity=9.80665,  # SI example
     )
 
 
