@@ -167,12 +167,11 @@ class ModesOptions(Options):
 
 
 @dataclass(frozen=True)
-class GroundWindOptions(Options):
-    """``ground-wind``: steady drag and vortex-shedding loads on the launcher (seed 001
-    sec. 5.1). ``speed``, ``reference_height`` and ``air_density`` default (None) to the
-    seed's 60 mph, 10 m and ISA sea level in the vehicle's units."""
-
-    analysis: typing.ClassVar[str] = "ground-wind"
+class WindOptions(Options):
+    """The mean wind on the pad, shared by the ground-wind and release analyses so that
+    both start from the same steady state: ``speed``, ``reference_height`` and
+    ``air_density`` default (None) to the seed's 60 mph, 10 m and ISA sea level in the
+    vehicle's units."""
 
     speed: float | None = option(None, "mean wind speed at the reference height "
                                  "(default 60 mph, seed Fig. 17)", unit="velocity",
@@ -186,6 +185,15 @@ class GroundWindOptions(Options):
                                      flags=("--cd", "--drag-coefficient"), check="positive")
     air_density: float | None = option(None, "air density (default ISA sea level)",
                                        unit="density", check="positive")
+
+
+@dataclass(frozen=True)
+class GroundWindOptions(WindOptions):
+    """``ground-wind``: steady drag and vortex-shedding loads on the launcher (seed 001
+    sec. 5.1). The wind fields are those of :class:`WindOptions`."""
+
+    analysis: typing.ClassVar[str] = "ground-wind"
+
     zeta: float = option(0.01, "modal damping ratio of the launcher modes", check="ratio",
                          main=True)
     method: Literal["full", "diagonal", "miles"] = option(
@@ -205,24 +213,12 @@ class GroundWindOptions(Options):
 
 
 @dataclass(frozen=True)
-class ReleaseOptions(Options):
+class ReleaseOptions(WindOptions):
     """``release``: launch in a wind (seed 001 sec. 5.2). The wind fields are those of
-    :class:`GroundWindOptions` and default the same way."""
+    :class:`WindOptions`, as the ground-wind analysis's."""
 
     analysis: typing.ClassVar[str] = "release"
 
-    speed: float | None = option(None, "mean wind speed at the reference height "
-                                 "(default 60 mph)", unit="velocity", check="positive",
-                                 main=True)
-    exponent: float = option(0.0, "power-law profile exponent (0: uniform)",
-                             check="non_negative")
-    reference_height: float | None = option(None, "height where the speed applies "
-                                            "(default 10 m)", unit="length",
-                                            check="positive")
-    drag_coefficient: float = option(0.55, "steady drag coefficient",
-                                     flags=("--cd", "--drag-coefficient"), check="positive")
-    air_density: float | None = option(None, "air density (default ISA sea level)",
-                                       unit="density", check="positive")
     zeta: float = option(0.02, "post-release modal damping (seed sec. 5.2.2)", check="ratio",
                          main=True)
     undamped: bool = option(True, "also run the undamped case beside zeta (seed Fig. 20 "

@@ -45,7 +45,7 @@ from fem.errors import InputError
 from loads.environment.spectra import InputPSD, StrouhalSpectrum
 from loads.environment.wind import WindLoading, WindProfile, wind_loading
 from loads.frames import to_frame
-from loads.options import GroundWindOptions, ReleaseOptions, merged
+from loads.options import GroundWindOptions, WindOptions, merged
 from loads.response.random_response import (
     ModalLoad,
     RandomResponse,
@@ -177,8 +177,7 @@ class GroundWindLoads:
         return d, lift
 
 
-def wind_profile(units: UnitSystem, options: GroundWindOptions | ReleaseOptions
-                 ) -> WindProfile:
+def wind_profile(units: UnitSystem, options: WindOptions) -> WindProfile:
     """The mean wind of ``options``: the speed (default the seed's 60 mph) at the
     reference height (default 10 m) of a power law, in ``units``."""
     speed = units.seed_wind_speed if options.speed is None else options.speed
@@ -187,7 +186,7 @@ def wind_profile(units: UnitSystem, options: GroundWindOptions | ReleaseOptions
     return WindProfile(speed=speed, reference_height=height, exponent=options.exponent)
 
 
-def air_density(units: UnitSystem, options: GroundWindOptions | ReleaseOptions) -> float:
+def air_density(units: UnitSystem, options: WindOptions) -> float:
     """The options' air density, default ISA sea level in ``units``."""
     return units.sea_level_density if options.air_density is None else options.air_density
 

@@ -26,7 +26,7 @@ keep their launcher stiffness at the instant of release (the liquid is the same)
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 import numpy as np
@@ -46,7 +46,7 @@ from loads.analyses.ground_wind import (
 )
 from loads.environment.wind import WindLoading, wind_loading
 from loads.frames import to_frame
-from loads.options import GroundWindOptions, ReleaseOptions, merged
+from loads.options import GroundWindOptions, ReleaseOptions, WindOptions, merged
 from loads.response.recovery import (
     LoadCase,
     ModalSystem,
@@ -188,10 +188,8 @@ def swing_options(vehicle: Vehicle, options: ReleaseOptions) -> GroundWindOption
     vehicle's ground-wind options with the release's wind, enough modes for the starts."""
     base = vehicle.options(GroundWindOptions)
     n_needed = options.constrained_modes + len(vehicle.configuration("launcher").model.slosh) + 2
-    return replace(base, speed=options.speed, exponent=options.exponent,
-                   reference_height=options.reference_height,
-                   drag_coefficient=options.drag_coefficient, air_density=options.air_density,
-                   n_modes=max(base.n_modes, n_needed))
+    wind = {f.name: getattr(options, f.name) for f in fields(WindOptions)}
+    return replace(base, **wind, n_modes=max(base.n_modes, n_needed))
 
 
 def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,

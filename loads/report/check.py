@@ -7,7 +7,7 @@ from dataclasses import fields
 
 from loads.analyses.flight import flight_condition, turbulence
 from loads.analyses.ground_wind import air_density, wind_profile
-from loads.options import FlightOptions, GroundWindOptions, Options, ReleaseOptions
+from loads.options import FlightOptions, Options, WindOptions
 from loads.report.output import Column, Output, Table
 from loads.report.sections import ANALYSES
 from loads.vehicle import Vehicle
@@ -67,7 +67,7 @@ def _uses(vehicle: Vehicle, name: str, cls: type[Options]) -> str:
     u = vehicle.units
     parts = [f"{f.name} = {getattr(opts, f.name)}" for f in fields(opts)
              if getattr(opts, f.name) != f.default]
-    if isinstance(opts, (GroundWindOptions, ReleaseOptions)):
+    if isinstance(opts, WindOptions):
         parts.append(f"wind {wind_profile(u, opts).describe(u.length)}, air density "
                      f"{air_density(u, opts):.5g} {u.label('density')}")
     if isinstance(opts, FlightOptions):
