@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 
 class _Missing:
     def __repr__(self) -> str:
@@ -36,5 +38,9 @@ class ModelError(ValueError):
 
 
 def _short(value: Any, limit: int = 80) -> str:
+    if isinstance(value, np.generic) or (isinstance(value, np.ndarray) and value.ndim == 0):
+        # a numpy scalar reads as the number it is, whatever print options a library set
+        # (pyyeti sets numpy's legacy 1.13 repr, which prints 1.4 as 1.3999999999999999)
+        value = value.item()
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."

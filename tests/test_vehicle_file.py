@@ -226,3 +226,13 @@ def test_readme_documents_every_table_and_key():
     begin = readme.index("<!-- vehicle-format: generated")
     body = readme[readme.index("\n", begin) + 1:readme.index("<!-- vehicle-format: end -->")]
     assert body == reference()
+
+
+def test_errors_print_numbers_as_they_are_whatever_the_print_options():
+    # pyyeti (a test dependency) switches numpy to its legacy 1.13 repr on import
+    old = np.get_printoptions()
+    try:
+        np.set_printoptions(legacy="1.13")
+        assert str(InputError("x", np.float64(1.4), "bad")) == "x = 1.4: bad"
+    finally:
+        np.set_printoptions(**old)

@@ -312,10 +312,11 @@ def sweep_speeds(units: UnitSystem, options: GroundWindOptions) -> np.ndarray:
 
 
 def resultant_vs_speed(vehicle: Vehicle, speeds: np.ndarray | None = None,
-                       options: GroundWindOptions | None = None,
-                       **overrides: Any) -> SpeedSweep:
+                       options: GroundWindOptions | None = None, *,
+                       modes: Modes | None = None, **overrides: Any) -> SpeedSweep:
     """Base moments of :func:`ground_wind_loads` for each reference speed (the modes
-    solved once); default speeds :func:`sweep_speeds`, other options as there."""
+    solved once, or the launcher ``modes`` of a ground-wind result with the same
+    ``n_modes``); default speeds :func:`sweep_speeds`, other options as there."""
     opts = merged(options or vehicle.options(GroundWindOptions), overrides)
     speeds = sweep_speeds(vehicle.units, opts) if speeds is None else np.asarray(speeds, float)
     if speeds.ndim != 1 or speeds.size == 0 or np.any(~np.isfinite(speeds)) \
@@ -323,7 +324,10 @@ def resultant_vs_speed(vehicle: Vehicle, speeds: np.ndarray | None = None,
         raise InputError("speeds", speeds, "need a 1-D array of speeds > 0")
     launcher = launcher_of(vehicle)
     cfg = vehicle.configuration("launcher")
-    modes = cfg.modes(opts.n_modes)
+    if modes is None:
+        modes = cfg.modes(opts.n_modes)
+    elif modes.n != opts.n_modes or modes.n_rigid:
+        raise InputError("modes", modes.n, f"must be the {opts.n_modes} launcher modes")
     rows = []
     for u in speeds:
         prof = WindProfile(speed=float(u), reference_height=wind_profile(vehicle.units, opts)

@@ -90,7 +90,7 @@ def _run_modes(vehicle: Vehicle, options: ModesOptions, out: Path, done: Done):
 
 def _run_ground_wind(vehicle: Vehicle, options: GroundWindOptions, out: Path, done: Done):
     r = ground_wind_loads(vehicle, options)
-    sweep = resultant_vs_speed(vehicle, None, options)
+    sweep = resultant_vs_speed(vehicle, None, options, modes=r.modes)
     return r, ground_wind_output(r, sweep, vehicle.name, out)
 
 
