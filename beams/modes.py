@@ -166,12 +166,13 @@ class Modes:
 
         return write_table_csv(path, self.table())
 
-    def shapes_to_csv(self, path: str | Path) -> Path:
-        """Write deflection and rotation shapes at every node to CSV (one column each)."""
+    def shapes_to_csv(self, path: str | Path, length_unit: str = "") -> Path:
+        """Write deflection and rotation shapes at every node to CSV (one column each);
+        ``length_unit`` labels the station column (``x_m``)."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        head = ["x"] + [f"u_{i + 1}" for i in range(self.n)] + [
-            f"psi_{i + 1}" for i in range(self.n)]
+        head = ([f"x_{length_unit}" if length_unit else "x"]
+                + [f"u_{i + 1}" for i in range(self.n)] + [f"psi_{i + 1}" for i in range(self.n)])
         data = np.column_stack([self.x, self.deflection, self.rotation])
         np.savetxt(path, data, delimiter=",", header=",".join(head), comments="")
         return path

@@ -1,6 +1,6 @@
 """Spring-mass analog of lateral sloshing in an upright, flat-bottomed circular cylinder.
 
-Units: SI throughout (m, kg, s, N, Hz, kg m^2). Heights are measured upward from the
+Units: consistent (SI in the examples; frequencies in Hz). Heights are measured upward from the
 tank bottom along the tank axis; "lateral" is perpendicular to that axis.
 
 The analog replaces the liquid of a tank of radius ``R`` filled to depth ``h`` under an
@@ -40,7 +40,6 @@ above.
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -48,7 +47,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.special import jnp_zeros
 
-from fem.errors import InputError
+from fem import checks
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -144,7 +143,7 @@ def bessel_roots(n_modes: int) -> FloatArray:
     ndarray
         Read-only array of the first ``n_modes`` roots, from ``scipy.special.jnp_zeros``.
     """
-    _check_count("n_modes", n_modes)
+    checks.integer("n_modes", n_modes, minimum=1)
     return _roots(int(n_modes))
 
 
@@ -163,7 +162,7 @@ def _root_table(count: int) -> FloatArray:
 
 def frequency_parameter(h_over_r: float, xi: FloatArray) -> FloatArray:
     """``omega_n^2 R / a = xi_n tanh(xi_n h / R)`` (SP-106 ch. 2; Dodge 2000 ch. 3)."""
-    _check_positive("h_over_r", h_over_r)
+    checks.positive("h_over_r", h_over_r)
     return xi * np.tanh(xi * h_over_r)
 
 
@@ -173,7 +172,7 @@ def slosh_mass_fraction(h_over_r: float, xi: FloatArray) -> FloatArray:
     Written as ``(2 / (xi^2 - 1)) tanh(x) / x`` with ``x = xi h/R``, finite for any depth;
     the fractions of all modes sum to 1 as ``h/R -> 0``.
     """
-    _check_positive("h_over_r", h_over_r)
+    checks.positive("h_over_r", h_over_r)
     x = xi * h_over_r
     return 2.0 / (xi**2 - 1.0) * _tanh_over(x)
 
@@ -184,7 +183,7 @@ def slosh_height_ratio(h_over_r: float, xi: FloatArray) -> FloatArray:
     That is ``H_n = h - (2R/xi_n) tanh(xi_n h / 2R)``: the height of a slosh mass that
     carries its own weight moment (see the module docstring); Dodge (2000) ch. 3.
     """
-    _check_positive("h_over_r", h_over_r)
+    checks.positive("h_over_r", h_over_r)
     return _one_minus_tanh_over(0.5 * xi * h_over_r)
 
 
@@ -201,7 +200,7 @@ def pitch_inertia_ratio(h_over_r: float) -> float:
     ``I_F = m_L [(3R^2 + h^2)/12 - R^2 + c R^3 / h]`` up to terms of order
     ``exp(-xi_1 h/R)`` as ``h/R -> oo``, ``c = sum 16 / (xi_n^3 (xi_n^2 - 1)) = 1.0769``.
     """
-    _check_positive("h_over_r", h_over_r)
+    checks.positive("h_over_r", h_over_r)
     xi = _roots(SERIES_TERMS)
     terms = np.tanh(0.5 * xi * h_over_r) / (xi**3 * (xi**2 - 1.0))
     series = 16.0 / h_over_r * float(np.sum(terms[::-1]))
@@ -313,11 +312,11 @@ def cylindrical_tank_slosh(
     >>> round(tank.fixed_inertia / (tank.liquid_mass * 1.5**2), 4)
     0.0951
     """
-    _check_positive("radius", radius)
-    _check_positive("fill_height", fill_height)
-    _check_positive("density", density)
-    _check_positive("axial_acceleration", axial_acceleration)
-    _check_count("n_modes", n_modes)
+    checks.positive("radius", radius)
+    checks.positive("fill_height", fill_height)
+    checks.positive("density", density)
+    checks.positive("axial_acceleration", axial_acceleration)
+    checks.integer("n_modes", n_modes, minimum=1)
     r, h, a = float(radius), float(fill_height), float(axial_acceleration)
     n = int(n_modes)
 
@@ -399,10 +398,10 @@ def sloshing_damping_smooth_wall(
     >>> round(sloshing_damping_smooth_wall(0.5, 1.0, 1.0e-6, 9.80665), 7)
     0.0007647
     """
-    _check_positive("radius", radius)
-    _check_positive("fill_height", fill_height)
-    _check_positive("kinematic_viscosity", kinematic_viscosity)
-    _check_positive("axial_acceleration", axial_acceleration)
+    checks.positive("radius", radius)
+    checks.positive("fill_height", fill_height)
+    checks.positive("kinematic_viscosity", kinematic_viscosity)
+    checks.positive("axial_acceleration", axial_acceleration)
     r, h = float(radius), float(fill_height)
     nu, a = float(kinematic_viscosity), float(axial_acceleration)
     u = 1.84 * h / r
@@ -433,15 +432,3 @@ def _frozen(values: FloatArray) -> FloatArray:
     out = np.array(values, dtype=np.float64)
     out.setflags(write=False)
     return out
-
-
-def _check_positive(field: str, value: object) -> None:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(field, value, "expected a real number > 0")
-    if not math.isfinite(float(value)) or float(value) <= 0.0:
-        raise InputError(field, value, "expected a finite number > 0")
-
-
-def _check_count(field: str, value: object) -> None:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or int(value) < 1:
-        raise InputError(field, value, "expected an integer >= 1")

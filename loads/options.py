@@ -30,7 +30,7 @@ import difflib
 import types
 import typing
 from collections.abc import Mapping
-from dataclasses import MISSING, dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import Any, Literal, TypeVar
 
 import numpy as np
@@ -82,6 +82,9 @@ def merged(options: O, overrides: Mapping[str, Any] | None = None) -> O:
     nearest valid one, a bad value an error naming the field."""
     if not overrides:
         return options
+    if not isinstance(overrides, Mapping):
+        raise InputError(f"{options.analysis} options", type(overrides).__name__,
+                         "must be a mapping of option names to values")
     known = type(options).field_names()
     for key in overrides:
         if key not in known:
@@ -140,16 +143,14 @@ def _check_value(where: str, value: Any, hint: Any, check: str | None) -> Any:
         if not isinstance(value, str):
             raise InputError(where, value, "must be text")
         return value
-    if typing.get_origin(hint) is tuple:
-        if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple, np.ndarray)):
-            raise InputError(where, value, "must be a list of numbers")
-        return tuple(_check_value(where, v, float, check) for v in value)
     raise TypeError(f"{where}: unsupported option type {hint!r}")  # pragma: no cover
 
 
 # --- the analyses ------------------------------------------------------------------
 
 Config = Literal["launcher", "flight"]
+GustShape = Literal["1-cosine", "triangular"]
+Turbulence = Literal["dryden", "von_karman"]
 
 
 @dataclass(frozen=True)
@@ -159,7 +160,7 @@ class ModesOptions(Options):
     analysis: typing.ClassVar[str] = "modes"
 
     config: Config = option("flight", "on the launcher at lift-off, or free-free in "
-                            "flight", main=True)
+                            "flight")
     time: float = option(0.0, "flight time from lift-off", unit="time",
                          check="non_negative")
     n_modes: int = option(12, "number of modes, rigid-body modes included",
@@ -231,6 +232,9 @@ class ReleaseOptions(WindOptions):
     swing: Literal["ground-wind", "base-moment"] = option(
         "ground-wind", "amplitude of the constrained-mode starts: k sigma of the "
         "ground-wind lift response, or the steady drag's base moment")
+    swing_sigma: float = option(3.0, "k of the ground-wind swings: each constrained-mode "
+                                "start at k times its rms modal coordinate",
+                                check="positive")
     duration: float | None = option(None, "transient length (default 5 periods of the "
                                     "first free-free bending mode)", unit="time",
                                     check="positive")
@@ -295,8 +299,7 @@ class FlightOptions(Options):
                                    unit="density", check="positive")
     n_modes: int = option(10, "elastic bending-sloshing modes", flags=("-n", "--n-modes"),
                           check="count")
-    gust: Literal["1-cosine", "triangular"] = option("1-cosine", "discrete gust shape",
-                                                     flags=("--gust",))
+    gust: GustShape = option("1-cosine", "discrete gust shape", flags=("--gust",))
     gust_amplitude: float | None = option(None, "discrete gust velocity (default 30 ft/s)",
                                           unit="velocity", check="positive", main=True)
     gust_length: float | None = option(None, "discrete gust length, twice the gradient "
@@ -314,8 +317,7 @@ class FlightOptions(Options):
                                  check="ratio")
     slosh_zeta: float = option(0.01, "damping ratio of the slosh modes in flight",
                                check="ratio")
-    turbulence: Literal["dryden", "von_karman"] = option("dryden", "continuous "
-                                                         "turbulence spectrum")
+    turbulence: Turbulence = option("dryden", "continuous turbulence spectrum")
     turbulence_sigma: float | None = option(None, "rms transverse turbulence (default "
                                             "3 m/s)", unit="velocity", check="positive")
     turbulence_scale: float | None = option(None, "turbulence scale length (default "
@@ -354,6 +356,3 @@ def options_class(analysis: str) -> type[Options]:
     return ANALYSIS_OPTIONS[key]
 
 
-def defaults_of(cls: type[Options]) -> dict[str, Any]:
-    """``{field: default}`` of an options class (for documentation)."""
-    return {f.name: f.default for f in fields(cls) if f.default is not MISSING}

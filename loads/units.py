@@ -48,7 +48,8 @@ _LBF_N = 0.45359237 * 9.80665  # pound-force in newtons (exact by definition)
 _FT_M = 0.3048
 _IN_M = 0.0254
 
-#: Kinds of quantity: (power of length, power of mass, power of time, SI label).
+#: Kinds of quantity as powers of (length, mass, time). Time is the second in every
+#: system, so only the first two enter the conversion; the third documents the kind.
 KINDS: dict[str, tuple[int, int, int]] = {
     "length": (1, 0, 0),
     "mass": (0, 1, 0),

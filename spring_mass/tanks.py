@@ -89,9 +89,9 @@ Examples
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 
+from fem import checks
 from fem.errors import InputError
 
 #: ``beta`` in ``x_p - x_0 = -beta M_p a / K``: drop of the liquid's centre of gravity
@@ -146,7 +146,7 @@ class TankSprings:
 
     def __post_init__(self) -> None:
         for name in ("k_top_base", "k_prop_base", "k_top_prop", "propellant_mass"):
-            _check_positive(name, getattr(self, name))
+            checks.positive(name, getattr(self, name))
         if self.model not in _MODELS:
             raise InputError("model", self.model, f"expected one of {_MODELS}")
 
@@ -174,8 +174,8 @@ class TankSprings:
         -------
         StaticDeflection
         """
-        F = _check_real("top_force", top_force)
-        W = self.propellant_mass * _check_real("axial_acceleration", axial_acceleration)
+        F = checks.finite("top_force", top_force)
+        W = self.propellant_mass * checks.finite("axial_acceleration", axial_acceleration)
         ka, kb, kc = self.k_top_base, self.k_prop_base, self.k_top_prop
         det = ka * kb + ka * kc + kb * kc
         return StaticDeflection(
@@ -247,7 +247,7 @@ def simple_cylinder(
     """
     for name, value in (("radius", radius), ("thickness", thickness), ("height", height),
                         ("E", E), ("density", density)):
-        _check_positive(name, value)
+        checks.positive(name, value)
     _check_nu(nu)
     _check_optional_real("axial_acceleration", axial_acceleration)
     K = _membrane_stiffness(radius, thickness, height, E)
@@ -313,7 +313,7 @@ def flexible_bulkhead(
     for name, value in (("radius", radius), ("thickness", thickness), ("height", height),
                         ("E", E), ("density", density),
                         ("bulkhead_stiffness", bulkhead_stiffness)):
-        _check_positive(name, value)
+        checks.positive(name, value)
     _check_nu(nu)
     _check_optional_real("axial_acceleration", axial_acceleration)
     K = _membrane_stiffness(radius, thickness, height, E)
@@ -384,7 +384,7 @@ def semi_monocoque(
     for name, value in (("radius", radius), ("height", height), ("density", density),
                         ("skin_stiffness", skin_stiffness),
                         ("stringer_stiffness", stringer_stiffness)):
-        _check_positive(name, value)
+        checks.positive(name, value)
     _check_nu(nu)
     _check_optional_real("axial_acceleration", axial_acceleration)
     k_tb, k_pb, k_tp = _cylinder_springs(float(skin_stiffness), float(nu),
@@ -461,7 +461,7 @@ def buckled_skin(
                         ("skin_stiffness", skin_stiffness),
                         ("effective_skin_stiffness", effective_skin_stiffness),
                         ("stringer_stiffness", stringer_stiffness)):
-        _check_positive(name, value)
+        checks.positive(name, value)
     _check_nu(nu)
     _check_optional_real("axial_acceleration", axial_acceleration)
     km, kmb = float(skin_stiffness), float(effective_skin_stiffness)
@@ -507,25 +507,11 @@ def _result(k_tb: float, k_pb: float, k_tp: float, radius: float, height: float,
                        propellant_mass=mass, model=model)
 
 
-def _check_real(field: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(field, value, "expected a real number")
-    number = float(value)
-    if not math.isfinite(number):
-        raise InputError(field, value, "expected a finite number")
-    return number
-
-
 def _check_optional_real(field: str, value: object) -> None:
     if value is not None:
-        _check_real(field, value)
-
-
-def _check_positive(field: str, value: object) -> None:
-    if _check_real(field, value) <= 0.0:
-        raise InputError(field, value, "expected a finite number > 0")
+        checks.finite(field, value)
 
 
 def _check_nu(value: object) -> None:
-    if not 0.0 < _check_real("nu", value) < 0.5:
+    if not 0.0 < checks.finite("nu", value) < 0.5:
         raise InputError("nu", value, "Poisson's ratio must lie strictly inside (0, 0.5)")

@@ -298,3 +298,46 @@ def test_campaign_vehicle_option_replaces_the_files(tmp_path, capsys):
     f5 = data["cases"][0]["scalars"]["f5_Hz"]
     ref = load_vehicle(vfile).configuration("launcher").modes(6).frequency[4]
     assert f5 == pytest.approx(ref, rel=1e-12)
+
+
+def test_the_default_campaign_file_reads_with_every_case_checked():
+    from loads.campaign import default_campaign_path
+
+    c = load_campaign(default_campaign_path())
+    assert len(c.cases) == 8 + 8 + 2 + 3 + 3
+    gust = next(x for x in c.cases if x.analysis == "gust")
+    assert gust.options(c.vehicle).gust_amplitude == 9.0
+
+
+def test_a_campaign_in_other_units_than_its_vehicle_is_refused(tmp_path):
+    from loads.campaign import default_campaign_path
+
+    us = load_vehicle(vehicle_copy(tmp_path, lambda t: t.replace('units = "SI"',
+                                                                 'units = "US-ft"')))
+    with pytest.raises(InputError, match="units = 'SI': the campaign's numbers are in these "
+                                         "units, the vehicle"):
+        load_campaign(default_campaign_path(), us)
+
+
+@pytest.mark.parametrize("body, message", [
+    ('[campaign]\nname = "x"\n[[cases]]\nanalysis = "modes"\n', "[cases] = 'table': unknown "
+                                                               "table; did you mean 'case'?"),
+    ('[campaign]\n[[grid]]\nanalysis = "modes"\nname = "{n_modes"\nn_modes = [2, 3]\n',
+     "grid name = '{n_modes': is not a valid format string"),
+])
+def test_campaign_file_typos_are_one_line(tmp_path, body, message):
+    f = tmp_path / "c.toml"
+    f.write_text(body)
+    with pytest.raises(InputError) as err:
+        load_campaign(f)
+    assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_envelopes_take_the_result_and_label_its_units(tmp_path):
+    c = Campaign("gw", tuple(grid("ground-wind", "gw{speed}", speed=[10.0, 20.0],
+                                  n_modes=6)))
+    res = run_campaign(c, tmp_path, progress=False)
+    e = envelopes(res)["ground_wind_resultant_moment"]
+    assert e.unit == "N m"
+    with pytest.raises(InputError, match="entries"):
+        envelopes(res.records)

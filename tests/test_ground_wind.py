@@ -18,7 +18,7 @@ from loads.vehicle import default_vehicle
 
 SEED_WIND_SPEED = SI.seed_wind_speed  # 60 mph, seed 001 Fig. 17
 SEED_WIND = WindProfile.uniform(SEED_WIND_SPEED)
-OPEN_TERRAIN = WindProfile(speed=SEED_WIND_SPEED, reference_height=10.0)  # exponent 1/7
+OPEN_TERRAIN = WindProfile(speed=SEED_WIND_SPEED, reference_height=10.0, exponent=1 / 7)
 
 
 @pytest.fixture(scope="module")

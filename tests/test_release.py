@@ -246,7 +246,7 @@ def test_pre_release_state_is_the_ground_wind_steady_state():
     v = default_vehicle()
     st = launch_in_wind(v, n_modes=4, constrained_modes=0, duration=0.05)
     gw = ground_wind_loads(v)
-    assert st.wind.describe() == gw.wind.describe() == "uniform 26.82 m/s"
+    assert st.wind.describe("m") == gw.wind.describe("m") == "uniform 26.82 m/s"
     pre = st.starts[0].moment
     assert pre.shape == gw.steady.moment.shape
     np.testing.assert_allclose(pre, gw.steady.moment, rtol=0, atol=1e-10 * np.abs(pre).max())

@@ -67,7 +67,7 @@ def test_reproduce_lines_name_the_vehicle_file_and_options(report):
     path = str(default_vehicle().source.path)
     assert cmds["release"] == f"missile-dynamics release --vehicle {path}"
     assert cmds["modes_flight_t60"] == (f"missile-dynamics modes --vehicle {path} --config "
-                                        "flight --time 60")
+                                        "flight --time 60.0")
 
 
 def test_failing_section_is_one_line_with_the_traceback_folded(report):

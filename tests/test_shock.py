@@ -312,3 +312,8 @@ def test_non_uniform_time_steps_rejected():
     s1 = shock.srs_of_history(t, a, [10.0, 100.0])
     s2 = shock.srs(a, RATE, [10.0, 100.0])
     np.testing.assert_allclose(s1.maximax, s2.maximax, rtol=1e-9)
+
+
+def test_sample_rate_given_as_text_is_refused():
+    with pytest.raises(InputError, match="sample_rate = '2000': must be a number, not str"):
+        shock.srs(np.zeros(10), "2000", [10.0])

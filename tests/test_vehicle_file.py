@@ -13,6 +13,7 @@ import pytest
 from beams import StickModel
 from fem.errors import InputError
 from loads.cli import main
+from loads.options import ModesOptions, merged
 from loads.vehicle import Tank, default_vehicle, load_vehicle
 from loads.vehicle.summary import body_properties, stage_properties
 from tests.conftest import vehicle_copy
@@ -70,6 +71,20 @@ TOML_CASES = [
     ("top = 7.0", "top = 6.0", "overlaps"),
     ("ignition = 147.0", "ignition = 140.0", "must follow the burnout of stage 1"),
     ("gyro_station = 15.0", "gyro_station = 45.0", "[control] gyro_station = 45.0"),
+    ('name = "stage-2 oxidizer (LOX)"', 'name = "stage-2 fuel (RP-1)"',
+     'name = \'stage-2 fuel (RP-1)\': is the name of another tank'),
+    # a stage-2 flight condition: the gyros at 15 m are not on the 11 m stack then
+    ('name = "max q"\ntime = 60.0', 'name = "max q"\ntime = 200.0',
+     '[control] gyro_station = 15.0: lies aft of the stack flying at [[flight_condition]] '
+     '#1 "max q" (stage 2, aft end 11)'),
+    ("gravity = 9.80665 ", "gravity = 0.0 ", "v.toml [vehicle] gravity = 0.0: must be"),
+    ("elements_per_bay = 6 ", "elements_per_bay = 0 ", "[vehicle] elements_per_bay = 0"),
+    ("flight_times = [0.0, 60.0, 100.0]", "flight_times = [-1.0]",
+     "[analysis] flight_times[0] = -1.0"),
+    ("number = 1\n", "number = -2\n", "number = -2: must be an integer >= 1"),
+    ("attitude_gain = 1.5", "attitude_gain = -1.5", "attitude_gain = -1.5: must be"),
+    ("swivel_equation =", "accept_unstable_compensation = \"yes\"\nswivel_equation =",
+     "accept_unstable_compensation = 'yes': must be true or false"),
     # missing keys and tables, the format version
     ("thrust = 1.44e6", "# thrust", "[[stage]] #1 \"stage 1\" thrust: is required"),
     ("[control.actuator]", "[control.actuators]", "[control] actuators"),
@@ -107,6 +122,7 @@ CSV_CASES = [
     ('engines are point masses"', 'engines are point masses"\n30.000,31.000,4.5804e+09,'
      '7.7754e+08,4.0715e+09,230.0,258.75,3.000,"extra"', "aft_station = 30.0: must be the "
                                                           "aft end of the station table (31)"),
+    ("diameter,note", "diameter,EI", "line 6 column = 'EI': is given twice"),
 ]
 
 
@@ -138,6 +154,12 @@ def test_empty_binary_or_broken_files(tmp_path, content, message):
             load_vehicle(csv)
 
 
+def test_a_byte_order_mark_is_read_as_text(tmp_path):
+    path = vehicle_copy(tmp_path)
+    path.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())
+    assert load_vehicle(path) == default_vehicle()
+
+
 def test_a_folder_is_not_a_vehicle_file(tmp_path):
     with pytest.raises(InputError, match="is not a file"):
         load_vehicle(tmp_path)
@@ -157,6 +179,26 @@ def test_text_is_not_a_number_in_the_api():
     with pytest.raises(InputError, match="capacity"):
         replace(tank, propellant_mass=1.2 * tank.capacity)
     assert isinstance(tank, Tank)
+
+
+@pytest.mark.parametrize("change, message", [
+    (dict(flight_times=60.0), "flight_times = 'float': must be a tuple"),
+    (dict(settings=ModesOptions()), "settings = 'ModesOptions': must be a tuple"),
+    (dict(stages="stage 1"), "stages = 'str': must be a tuple"),
+])
+def test_vehicle_parts_of_the_wrong_type_are_named(change, message):
+    with pytest.raises(InputError, match=message):
+        replace(default_vehicle(), **change)
+
+
+def test_lists_of_text_are_not_lists_of_numbers():
+    lon = default_vehicle().longitudinal
+    with pytest.raises(InputError, match="damping = 'float': must be a tuple"):
+        replace(lon, damping=0.02)
+    with pytest.raises(InputError, match="damping"):
+        replace(lon, damping="0.02")
+    with pytest.raises(InputError, match="must be a mapping"):
+        merged(ModesOptions(), [("n_modes", 3)])
 
 
 def test_variants_built_in_code_pass_the_reader_checks():
@@ -196,6 +238,11 @@ def test_mass_properties_per_body_add_up_to_the_vehicle():
     assert [s.properties.mass for s in stages][0] == pytest.approx(total.mass, rel=1e-12)
     upper = v.configuration("flight", v.stages[1].ignition).model.mass_properties()
     assert stages[1].properties.mass == pytest.approx(upper.mass, rel=1e-12)
+    # the separation ring sits at the joint (x = 11): it belongs to the forward body, as
+    # in the stick model, so body 1 is the upper stage's stack (full tanks either way)
+    assert bodies[0].x_aft == 11.0 and any(m.x == 11.0 for m in v.masses)
+    np.testing.assert_allclose([bodies[0].properties.mass, bodies[0].properties.cg],
+                               [upper.mass, upper.cg], rtol=1e-12)
 
 
 def test_check_prints_the_summary(capsys):
@@ -207,6 +254,17 @@ def test_check_prints_the_summary(capsys):
     assert main(["check", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["valid"] and len(data["stages"]) == 2 and len(data["bodies"]) == 2
+
+
+def test_check_validates_a_campaign_in_the_vehicle_file(tmp_path, capsys):
+    good = '\n[campaign]\nname = "c"\n[[case]]\nanalysis = "modes"\nn_modes = 3\n'
+    path = vehicle_copy(tmp_path, lambda t: t + good)
+    assert main(["check", "--vehicle", str(path)]) == 0
+    assert "campaign 'c' in the file: 1 cases" in capsys.readouterr().out
+    path = vehicle_copy(tmp_path, lambda t: t + good.replace("n_modes", "n_mode"))
+    assert main(["check", "--vehicle", str(path)]) == 2
+    assert "modes option n_mode = 3: unknown; did you mean 'n_modes'?" in \
+        capsys.readouterr().err
 
 
 @pytest.mark.parametrize("case", [TOML_CASES[0], TOML_CASES[2], TOML_CASES[13],

@@ -55,13 +55,14 @@ from loads.response.random_response import (
     response_psd,
 )
 from loads.units import UnitSystem
+from loads.vehicle.model import launcher_of
 
 _DEFAULTS = GroundWindOptions()
 
 if TYPE_CHECKING:
     from beams.modes import Modes
     from beams.static import StaticResponse
-    from loads.vehicle import Configuration, Launcher, Vehicle
+    from loads.vehicle import Configuration, Vehicle
 
 
 @dataclass(frozen=True)
@@ -191,14 +192,6 @@ def air_density(units: UnitSystem, options: WindOptions) -> float:
     return units.sea_level_density if options.air_density is None else options.air_density
 
 
-def launcher_of(vehicle: Vehicle) -> Launcher:
-    """The vehicle's launcher, or an error saying the analysis needs one."""
-    if vehicle.launcher is None:
-        raise InputError("launcher", None, "the vehicle has no [launcher] table: the "
-                         "ground analyses need the vehicle standing on one")
-    return vehicle.launcher
-
-
 def ground_wind_loads(vehicle: Vehicle, options: GroundWindOptions | None = None, *,
                       lift: StrouhalSpectrum | None = None,
                       drag: StrouhalSpectrum | None = None,
@@ -254,8 +247,14 @@ def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: 
     if not u_ref > 0:
         raise InputError("wind speed at the nose", u_ref, "must be > 0")
     corr = None if correlation_diameters is None else float(correlation_diameters) * d_ref
-    if corr is not None and not (np.isfinite(corr) and corr > 0):
-        raise InputError("correlation_diameters", correlation_diameters, "must be > 0")
+    if corr is not None:
+        checks.positive("correlation_diameters", correlation_diameters)
+        longest = float(np.max(np.diff(modes.x)))
+        if not corr > longest:
+            raise InputError("correlation_diameters", correlation_diameters,
+                             f"gives a correlation length of {corr:.4g} {units.length}, "
+                             f"shorter than the longest element ({longest:.4g} "
+                             f"{units.length})")
     load = modal_load(modes, cfg.model, wind.x, wind.pressure_width, corr, cfg.thrust_station)
     steady = cfg.model.static(distributed=wind.distributed,
                               axial_acceleration=cfg.axial_acceleration,
@@ -329,9 +328,9 @@ def resultant_vs_speed(vehicle: Vehicle, speeds: np.ndarray | None = None,
     elif modes.n != opts.n_modes or modes.n_rigid:
         raise InputError("modes", modes.n, f"must be the {opts.n_modes} launcher modes")
     rows = []
+    height = wind_profile(vehicle.units, opts).reference_height
     for u in speeds:
-        prof = WindProfile(speed=float(u), reference_height=wind_profile(vehicle.units, opts)
-                           .reference_height, exponent=opts.exponent)
+        prof = WindProfile(speed=float(u), reference_height=height, exponent=opts.exponent)
         r = analyse(cfg, modes, launcher.x, launcher.height, prof, vehicle.units, None, None,
                     opts.drag_coefficient, opts.zeta, opts.method, opts.correlation_diameters,
                     opts.sigma_factor, opts.exposure_time, air_density(vehicle.units, opts))

@@ -41,7 +41,6 @@ from loads.analyses.ground_wind import (
     GroundWindLoads,
     air_density,
     ground_wind_loads,
-    launcher_of,
     wind_profile,
 )
 from loads.environment.wind import WindLoading, wind_loading
@@ -58,6 +57,7 @@ from loads.response.recovery import (
 )
 from loads.units import UnitSystem
 from loads.vehicle import Vehicle
+from loads.vehicle.model import launcher_of
 
 #: Modal damping after release in the seed's damped case (sec. 5.2.2: b_n = 0.02).
 SEED_DAMPING = ReleaseOptions().zeta
@@ -193,7 +193,7 @@ def swing_options(vehicle: Vehicle, options: ReleaseOptions) -> GroundWindOption
 
 
 def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
-                   ground_wind: GroundWindLoads | None = None, sigma_factor: float = 3.0,
+                   ground_wind: GroundWindLoads | None = None,
                    **overrides: Any) -> LaunchStudy:
     """Post-release loads of ``vehicle`` launched in a steady wind.
 
@@ -207,14 +207,13 @@ def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
         analysis's, so that both start from the same steady-drag state.
     ground_wind : the ground-wind result of :func:`swing_options` when already computed
         (the report passes it); recomputed when absent or run with other options.
-    sigma_factor : the constrained-mode starts (``swing = "ground-wind"``) bend each
-        launcher mode to ``sigma_factor`` times its rms modal coordinate under the
-        vortex-shedding lift of the same wind, in the lift plane, where no steady load
-        acts after release; ``swing = "base-moment"`` bends it until its base moment
-        equals the steady drag's.
+
+    The constrained-mode starts (``swing = "ground-wind"``) bend each launcher mode to
+    ``swing_sigma`` times its rms modal coordinate under the vortex-shedding lift of the
+    same wind, in the lift plane, where no steady load acts after release; ``swing =
+    "base-moment"`` bends it until its base moment equals the steady drag's.
     """
     opts = merged(options or vehicle.options(ReleaseOptions), overrides)
-    checks.positive("sigma_factor", sigma_factor)
     launcher = launcher_of(vehicle)
     cfg = vehicle.configuration("launcher")
     profile = wind_profile(vehicle.units, opts)
@@ -227,7 +226,7 @@ def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
         if ground_wind is None or ground_wind.options != gw_opts:
             ground_wind = ground_wind_loads(vehicle, gw_opts)
         n = opts.constrained_modes + len(cfg.model.slosh) + 2
-        amplitudes = sigma_factor * np.sqrt(np.diag(ground_wind.lift.covariance.c0))[:n]
+        amplitudes = opts.swing_sigma * np.sqrt(np.diag(ground_wind.lift.covariance.c0))[:n]
     dampings = tuple(sorted({opts.zeta, 0.0} if opts.undamped else {opts.zeta}))
     study = launch_release(cfg.model, drag, cfg.axial_acceleration, cfg.thrust_station,
                            opts.n_modes, dampings, opts.constrained_modes, opts.duration,
@@ -265,16 +264,13 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
     dt : output step (s); default 1/20 of the period of the highest mode kept
     wind : the wind the loads come from (kept in the result for reports)
     """
-    if not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
-        raise InputError("n_modes", n_modes, "must be an integer >= 1")
-    if not isinstance(constrained_modes, (int, np.integer)) or constrained_modes < 0:
-        raise InputError("constrained_modes", constrained_modes, "must be an integer >= 0")
-    for z in dampings:
-        if not (np.isfinite(z) and 0 <= z < 1):
-            raise InputError("dampings", dampings, "must be damping ratios in [0, 1)")
+    checks.integer("n_modes", n_modes, minimum=1)
+    checks.integer("constrained_modes", constrained_modes, minimum=0)
+    for i, z in enumerate(dampings):
+        checks.ratio(f"dampings[{i}]", z)
     for name, v in (("duration", duration), ("dt", dt)):
-        if v is not None and not (np.isfinite(v) and v > 0):
-            raise InputError(name, v, "must be finite and > 0")
+        if v is not None:
+            checks.positive(name, v)
     if not (model.clamps or model.springs):
         raise InputError("model", "free", "must stand on its supports before release")
     stations = loads.stations()

@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from beams.modes import Modes
-from loads.analyses.ground_wind import launcher_of
 from loads.environment.ground_shock import GroundRecord, half_sine
 from loads.frames import to_frame
 from loads.options import ShockOptions, merged
@@ -33,6 +32,7 @@ from loads.response.shock_bounds import (
 )
 from loads.units import UnitSystem
 from loads.vehicle import Configuration, Vehicle
+from loads.vehicle.model import launcher_of
 
 #: Samples per period of the highest mode (and per pulse duration) by default.
 SAMPLES_PER_PERIOD = 20

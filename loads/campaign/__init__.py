@@ -19,7 +19,7 @@ from loads.campaign.spec import (
     load_campaign,
     make_case,
 )
-from loads.campaign.store import Record, case_key, package_version, read_record, write_record
+from loads.campaign.store import Record, case_key, read_record, write_record
 
 __all__ = [
     "ANALYSES",
@@ -39,7 +39,6 @@ __all__ = [
     "grid",
     "load_campaign",
     "make_case",
-    "package_version",
     "read_record",
     "run_campaign",
     "write_record",

@@ -8,7 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from fem.errors import ModelError
+from fem.errors import InputError, ModelError
+from loads.campaign.runner import CampaignResult
 from loads.campaign.spec import Case
 from loads.campaign.store import Record
 from loads.frames import to_frame
@@ -31,7 +32,8 @@ class Envelope:
 
     Attributes
     ----------
-    output : the output's name; kind : its quantity kind (for the unit label).
+    output : the output's name; kind : its quantity kind; unit : its unit label in the
+        campaign vehicle's units ("" when enveloped from bare entries).
     stations : (n,) stations.
     maximum, minimum : (n,) values; max_case, min_case : (n,) governing cases' names.
     cases : names of the cases enveloped (the successful ones that have this output).
@@ -45,10 +47,11 @@ class Envelope:
     max_case: tuple[str, ...]
     min_case: tuple[str, ...]
     cases: tuple[str, ...] = ()
+    unit: str = ""
 
     def to_frame(self) -> Any:
-        """:meth:`rows` as a pandas DataFrame (``attrs["units"]``: the quantity kind)."""
-        return to_frame(self.rows(), {"maximum": self.kind, "minimum": self.kind})
+        """:meth:`rows` as a pandas DataFrame (``attrs["units"]`` labels the values)."""
+        return to_frame(self.rows(), {"maximum": self.unit, "minimum": self.unit})
 
     def rows(self) -> list[EnvelopeRow]:
         return [EnvelopeRow(float(x), float(a), ca, float(b), cb)
@@ -56,10 +59,16 @@ class Envelope:
                                            self.minimum, self.min_case)]
 
 
-def envelopes(entries: Iterable[tuple[Case, Record]]) -> dict[str, Envelope]:
-    """Envelope of every station-wise output over the ``ok`` records that have it; cases
-    are named by the campaign (``entries`` are ``(case, record)`` pairs, as
-    :meth:`CampaignResult.entries`)."""
+def envelopes(result: CampaignResult | Iterable[tuple[Case, Record]]) -> dict[str, Envelope]:
+    """Envelope of every station-wise output over the ``ok`` records that have it: of a
+    :class:`CampaignResult` (values labelled in its vehicle's units), or of ``(case,
+    record)`` pairs (:meth:`CampaignResult.entries`). Cases are named by the campaign."""
+    units = result.campaign.vehicle.units if isinstance(result, CampaignResult) else None
+    entries = result.entries() if isinstance(result, CampaignResult) else list(result)
+    for e in entries:
+        if not (isinstance(e, tuple) and len(e) == 2 and isinstance(e[1], Record)):
+            raise InputError("envelopes", type(e).__name__, "takes a CampaignResult or its "
+                             "entries() (case, record) pairs")
     by_output: dict[str, list[tuple[str, str, np.ndarray, np.ndarray]]] = {}
     for case, rec in entries:
         if not rec.ok:
@@ -79,7 +88,8 @@ def envelopes(entries: Iterable[tuple[Case, Record]]) -> dict[str, Envelope]:
         vals = np.stack([v for *_, v in items])
         names = [n for n, *_ in items]
         i_max, i_min = vals.argmax(axis=0), vals.argmin(axis=0)
-        env[name] = Envelope(name, items[0][1], x0, vals.max(axis=0), vals.min(axis=0),
+        kind = items[0][1]
+        env[name] = Envelope(name, kind, x0, vals.max(axis=0), vals.min(axis=0),
                              tuple(names[i] for i in i_max), tuple(names[i] for i in i_min),
-                             tuple(names))
+                             tuple(names), units.label(kind) if units else "")
     return env

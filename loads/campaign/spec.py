@@ -10,6 +10,7 @@ Campaign files (TOML)::
     [campaign]
     name = "pad winds"
     vehicle = "default"            # or a vehicle TOML path, relative to this file
+    units = "SI"                   # optional: the numbers' units, checked against the vehicle's
 
     [[grid]]                       # every combination of the list-valued parameters
     analysis = "release"
@@ -36,10 +37,10 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from fem.errors import InputError
+from fem.errors import MISSING, InputError
 from loads.campaign.cases import ANALYSES, OPTIONS
 from loads.options import Options, did_you_mean, merged
-from loads.vehicle import Vehicle, default_vehicle, load_vehicle
+from loads.vehicle import Vehicle, default_vehicle, load_vehicle, schema
 
 
 @dataclass(frozen=True)
@@ -88,10 +89,6 @@ class Campaign:
                                  "unknown" + did_you_mean(c.analysis, ANALYSES))
             c.options(self.vehicle)
 
-    def with_vehicle(self, vehicle: Vehicle) -> Campaign:
-        return Campaign(self.name, self.cases, vehicle)
-
-
 def make_case(name: str, analysis: str, **params: Any) -> Case:
     """A :class:`Case` with parameters given as keywords (JSON-able values)."""
     for k, v in params.items():
@@ -114,6 +111,9 @@ def grid(analysis: str, name: str, **params: Any) -> list[Case]:
             label = name.format(**p)
         except KeyError as err:
             raise InputError("grid name", name, f"names an unknown parameter {err}") from None
+        except (ValueError, IndexError) as err:
+            raise InputError("grid name", name, f"is not a valid format string: {err}"
+                             ) from None
         out.append(make_case(label, analysis, **p))
     return out
 
@@ -135,14 +135,28 @@ def load_campaign(path: str | Path, vehicle: Vehicle | None = None) -> Campaign:
         raise InputError("campaign file", str(path), f"is not valid TOML: {err}") from None
     head = doc.get("campaign")
     if not isinstance(head, dict):
-        raise InputError(f"{path.name} [campaign]", None, "table is missing")
-    unknown = set(head) - {"name", "vehicle"}
+        raise InputError(f"{path.name} [campaign]", MISSING, "table is missing")
+    unknown = set(head) - set(_HEAD_KEYS)
     if unknown:
         key = sorted(unknown)[0]
         raise InputError(f"{path.name} [campaign] {key}", head[key],
-                         "unknown key" + did_you_mean(key, ("name", "vehicle")))
+                         "unknown key" + did_you_mean(key, _HEAD_KEYS))
+    vehicle_tables = {t.name for t in schema.TABLES}  # a campaign inside a vehicle file
+    for table in doc:
+        if table not in schema.CAMPAIGN_TABLES and table not in vehicle_tables:
+            raise InputError(f"{path.name} [{table}]", "table", "unknown table"
+                             + did_you_mean(table, schema.CAMPAIGN_TABLES))
+    for table in ("case", "grid"):
+        if table in doc and not (isinstance(doc[table], list)
+                                 and all(isinstance(t, dict) for t in doc[table])):
+            raise InputError(f"{path.name} [[{table}]]", "table", "must be an array of "
+                             f"tables, written [[{table}]]")
     if vehicle is None:
         vehicle = _vehicle_of(path, doc, head)
+    if "units" in head and head["units"] != vehicle.units.name:
+        raise InputError(f"{path.name} [campaign] units", head["units"],
+                         f"the campaign's numbers are in these units, the vehicle "
+                         f"'{vehicle.name}' in {vehicle.units.name}")
     cases: list[Case] = []
     for i, g in enumerate(doc.get("grid", [])):
         g = dict(g)
@@ -160,6 +174,9 @@ def load_campaign(path: str | Path, vehicle: Vehicle | None = None) -> Campaign:
         return Campaign(str(head.get("name", path.stem)), tuple(cases), vehicle)
     except InputError as err:
         raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
+
+
+_HEAD_KEYS = ("name", "vehicle", "units")
 
 
 def _analysis(path: Path, where: str, value: Any) -> str:

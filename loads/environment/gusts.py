@@ -11,11 +11,14 @@ Units: consistent (velocity and length in the vehicle's units, time in s).
 
 from __future__ import annotations
 
+import typing
+
 import numpy as np
 
 from fem import checks
+from loads.options import GustShape
 
-GUST_SHAPES = ("1-cosine", "triangular")
+GUST_SHAPES: tuple[str, ...] = typing.get_args(GustShape)
 
 
 def discrete_gust(shape: str, amplitude: float, length: float, velocity: float,

@@ -40,6 +40,7 @@ Units: consistent (the vehicle's); coefficients are dimensionless.
 
 from __future__ import annotations
 
+import typing
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -49,6 +50,7 @@ from scipy.special import erf
 
 from fem import checks
 from fem.errors import InputError
+from loads.options import Turbulence
 
 #: Strouhal number of shedding above Re = 3.5e6 (Roshko 1961, J. Fluid Mech. 10, 345).
 ROSHKO_STROUHAL = 0.27
@@ -191,7 +193,7 @@ def reynolds_number(speed: float, diameter: float, kinematic_viscosity: float) -
 
 # --- gusts ----------------------------------------------------------------------------
 
-GUST_KINDS = ("dryden", "von_karman")
+GUST_KINDS: tuple[str, ...] = typing.get_args(Turbulence)
 COMPONENTS = ("longitudinal", "transverse")
 
 

@@ -31,14 +31,15 @@ class WindProfile:
     reference_height : z_ref, > 0 (10 m, the standard anemometer height, is
         :attr:`loads.units.UnitSystem.anemometer_height`).
     exponent : k >= 0; 1/7 is the common open-terrain value (REFERENCES "Ground winds"),
-        0 a uniform wind (seed 001 Fig. 17).
+        0 a uniform wind (seed 001 Fig. 17); no default here (the analyses' one is
+        :class:`loads.options.WindOptions`).
     heights, speeds : optional table replacing the power law: increasing heights,
         speeds >= 0, linear in between; heights outside the table are refused.
     """
 
     speed: float
     reference_height: float
-    exponent: float = 1.0 / 7.0
+    exponent: float
     heights: tuple[float, ...] = ()
     speeds: tuple[float, ...] = ()
 
@@ -70,7 +71,7 @@ class WindProfile:
             lo, hi = self.heights[0], self.heights[-1]
             if z.min() < lo or z.max() > hi:
                 raise InputError("height", (float(z.min()), float(z.max())),
-                                 f"lies outside the wind table [{lo}, {hi}] m")
+                                 f"lies outside the wind table [{lo}, {hi}]")
             return np.interp(z, self.heights, self.speeds)
         if z.min() < 0:
             raise InputError("height", float(z.min()), "must be >= 0 (above the ground)")
@@ -78,15 +79,16 @@ class WindProfile:
             return np.full(z.shape, float(self.speed))
         return self.speed * (z / self.reference_height) ** self.exponent
 
-    def describe(self, length: str = "m") -> str:
-        """E.g. ``"uniform 26.8 m/s"``; ``length`` is the unit label of lengths."""
+    def describe(self, length: str = "") -> str:
+        """E.g. ``"uniform 26.82 m/s"`` with ``length`` the unit label of lengths."""
+        v, L = (f" {length}/s", f" {length}") if length else ("", "")
         if self.heights:
             lo, hi = min(self.heights), max(self.heights)
-            return f"table of {len(self.heights)} heights, {lo:g}-{hi:g} {length}"
+            return f"table of {len(self.heights)} heights, {lo:g}-{hi:g}{L}"
         if self.exponent == 0.0:
-            return f"uniform {self.speed:.4g} {length}/s"
-        return (f"power law {self.speed:.4g} {length}/s at {self.reference_height:.4g} "
-                f"{length}, exponent {self.exponent:.4g}")
+            return f"uniform {self.speed:.4g}{v}"
+        return (f"power law {self.speed:.4g}{v} at {self.reference_height:.4g}{L}, "
+                f"exponent {self.exponent:.4g}")
 
 
 @dataclass(frozen=True)
@@ -115,7 +117,7 @@ class WindLoading:
     air_density: float
     profile: WindProfile
 
-    def describe(self, length: str = "m") -> str:
+    def describe(self, length: str = "") -> str:
         return self.profile.describe(length)
 
     @property

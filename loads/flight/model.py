@@ -342,7 +342,7 @@ def build(model: StickModel, thrust: float, gimbal: float, condition: FlightCond
     el = system.elastic
     N_alpha = float(np.sum(vals * (edges[:, 1] - edges[:, 0])))
     if not N_alpha > 0:
-        raise ModelError(f"the running normal force sums to {N_alpha:g} N/rad: the "
+        raise ModelError(f"the running normal force sums to {N_alpha:g} per rad: the "
                          "uniform-angle-of-attack model needs a positive total")
     M_alpha = float(np.sum(vals * 0.5 * ((edges[:, 1] - cg) ** 2 - (edges[:, 0] - cg) ** 2)))
     x_cp = cg + M_alpha / N_alpha

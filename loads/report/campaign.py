@@ -17,7 +17,7 @@ def campaign_output(result: CampaignResult, out: Path) -> Output:
     station-wise output, and ``campaign_envelopes.vtu`` under ``out``."""
     out = Path(out)
     camp, u = result.campaign, result.campaign.vehicle.units
-    env = envelopes(result.entries())
+    env = envelopes(result)
     scalars = sorted({s.name for r in result.records for s in r.output.scalars})
     kinds = {s.name: s.kind for r in result.records for s in r.output.scalars}
 

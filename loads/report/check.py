@@ -3,10 +3,12 @@ mass properties per stage and per body, and what each analysis will use."""
 
 from __future__ import annotations
 
+import tomllib
 from dataclasses import fields
 
 from loads.analyses.flight import flight_condition, turbulence
 from loads.analyses.ground_wind import air_density, wind_profile
+from loads.campaign import Campaign, load_campaign
 from loads.options import FlightOptions, Options, WindOptions
 from loads.report.output import Column, Output, Table
 from loads.report.sections import ANALYSES
@@ -35,7 +37,7 @@ def check_output(vehicle: Vehicle) -> Output:
               tuple((a.name, _uses(vehicle, a.name, a.options)) for a in ANALYSES.values())),
     )
     src = vehicle.source
-    summary = (
+    summary = [
         f"file: {src.path if src else 'built in Python'} ({vehicle.table.n_bays} bays, "
         f"{vehicle.elements_per_bay} elements per bay)",
         f"units: {u.name} (length {L}, mass {m}, time s, force {u.force}); gravity "
@@ -43,12 +45,24 @@ def check_output(vehicle: Vehicle) -> Output:
         f"{len(vehicle.masses)} point masses, {len(vehicle.joints)} joints, "
         f"{len(vehicle.tanks)} tanks, {len(vehicle.stages)} stages; launcher: "
         + ("none" if vehicle.launcher is None else f"x = {vehicle.launcher.x:g} {L}"),
-    )
+    ]
+    campaign = _campaign(vehicle)
+    if campaign is not None:
+        summary.append(f"campaign '{campaign.name}' in the file: {len(campaign.cases)} "
+                       "cases, every case's options checked")
     data = {"vehicle": vehicle.name, "units": u.name, "valid": True,
             "stages": [_part(p) for p in stages], "bodies": [_part(p) for p in bodies],
             "analyses": {a.name: _uses(vehicle, a.name, a.options) for a in ANALYSES.values()}}
-    return Output(f"{vehicle.name}: the vehicle file is valid", summary, tables, (), (), (),
+    return Output(f"{vehicle.name}: the vehicle file is valid", tuple(summary), tables, (), (), (),
                   data)
+
+
+def _campaign(vehicle: Vehicle) -> Campaign | None:
+    """The campaign declared in the vehicle's own file, read and checked (None if none)."""
+    src = vehicle.source
+    if src is None or "campaign" not in tomllib.loads(src.text):
+        return None
+    return load_campaign(src.path, vehicle)
 
 
 def _part(p) -> dict:
@@ -65,8 +79,9 @@ def _uses(vehicle: Vehicle, name: str, cls: type[Options]) -> str:
     if reason is not None:
         return f"not applicable: {reason}"
     u = vehicle.units
-    parts = [f"{f.name} = {getattr(opts, f.name)}" for f in fields(opts)
-             if getattr(opts, f.name) != f.default]
+    parts = [f"{f.name} = {getattr(opts, f.name)}"
+             + (f" {u.label(f.metadata['unit'])}" if f.metadata.get("unit") else "")
+             for f in fields(opts) if getattr(opts, f.name) != f.default]
     if isinstance(opts, WindOptions):
         parts.append(f"wind {wind_profile(u, opts).describe(u.length)}, air density "
                      f"{air_density(u, opts):.5g} {u.label('density')}")

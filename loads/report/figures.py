@@ -11,6 +11,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
+from fem.errors import MISSING, InputError
 from loads.report.output import Figure as SavedFigure
 from loads.units import UnitSystem
 
@@ -20,6 +21,16 @@ DPI = 120
 def blank(width: float, height: float) -> Figure:
     """An empty figure (inches), constrained layout."""
     return Figure(figsize=(width, height), layout="constrained")
+
+
+def units_of(units: UnitSystem | None) -> UnitSystem:
+    """A result's unit system, or an error: a presenter labels everything in it, and a
+    result computed on a bare model (no vehicle) does not know it."""
+    if units is None:
+        raise InputError("units", MISSING, "the result carries no unit system (it was "
+                         "computed on a bare model): give it with dataclasses.replace(result, "
+                         "units=...)")
+    return units
 
 
 def new_figure(width: float, height: float, nrows: int = 1, ncols: int = 1,

@@ -25,7 +25,7 @@ def modes_output(result: ModesResult, out: Path) -> Output:
          f"effective_mass_{u.tag('mass')}": r.effective_mass,
          "effective_mass_fraction": r.effective_mass_fraction,
          "slosh_energy_fraction": r.slosh_energy_fraction} for r in rows])]
-    files.append(md.shapes_to_csv(out / f"{stem}_shapes.csv"))
+    files.append(md.shapes_to_csv(out / f"{stem}_shapes.csv", u.tag("length")))
     n_plot = min(md.n - md.n_rigid, 12)
     cols = 2 if n_plot > 1 else 1
     fig = md.draw(figures.blank(5.5 * cols, 1.9 * (-(-n_plot // cols)) + 0.9), None, L)

@@ -10,13 +10,14 @@ from matplotlib.figure import Figure
 from fem.export import write_table_csv, write_vtu
 from loads.analyses.release import LaunchStudy
 from loads.report import figures
+from loads.report.figures import units_of
 from loads.report.output import Column, Output, Table
-from loads.units import SI, UnitSystem
+from loads.units import UnitSystem
 
 
 def release_output(study: LaunchStudy, vehicle: str, out: Path) -> Output:
     """Write ``release_envelope.csv``, ``release_envelope.vtu`` and ``release.png``."""
-    u = study.units or SI
+    u = units_of(study.units)
     out = Path(out)
     files = [write_envelope_csv(study, out / "release_envelope.csv"),
              envelope_to_vtu(study, out / "release_envelope.vtu")]
@@ -56,8 +57,9 @@ def release_output(study: LaunchStudy, vehicle: str, out: Path) -> Output:
     others = study.starts[1:]
     if others:
         swing = others[0].name.rsplit(", ", 1)[-1] == "swing"
-        how = ("each at 3 sigma of its modal response to the vortex-shedding lift of the "
-               "same wind (lift plane, no steady load)" if swing else
+        how = ((f"each at {study.options.swing_sigma:g} sigma of its modal response to the "
+                "vortex-shedding lift of the same wind (lift plane, no steady load)"
+                if study.options else "each at its given swing amplitude") if swing else
                "each bent so that its base moment equals the steady drag's (scale by the "
                "real amplitude ratio)")
         vals = [[r[f"{s.name}, zeta={z_hi:g}"][-1] for s in others] for r in rows]
@@ -97,7 +99,7 @@ def envelope_to_vtu(study: LaunchStudy, path: Path) -> Path:
     ParaView."""
     ex = study.element_x
     x = np.append(ex[:, 0], ex[-1, 1])
-    tag = (study.units or SI).tag("moment")
+    tag = units_of(study.units).tag("moment")
 
     def at_nodes(v: np.ndarray) -> np.ndarray:
         return np.append(v[:, 0], v[-1, 1])
@@ -122,7 +124,7 @@ def _mode_counts(kinds) -> list[int]:
 def write_envelope_csv(study: LaunchStudy, path: Path) -> Path:
     """Every element-end station: pre-release moment, expansion, and the peak moment of
     every start and damping with N = 1..n modes."""
-    u = study.units or SI
+    u = units_of(study.units)
     M = u.tag("moment")
     ex = study.element_x
     drag = study.starts[0]
@@ -142,7 +144,7 @@ def write_envelope_csv(study: LaunchStudy, path: Path) -> Path:
 def plot_release(study: LaunchStudy, units: UnitSystem | None = None) -> Figure:
     """Left: pre-release moment, its N-mode expansions and the post-release peaks (seed
     Fig. 19). Right: peak moment vs N at a few stations (seed Fig. 20)."""
-    u = units or study.units or SI
+    u = units_of(units or study.units)
     fig, ax = figures.new_figure(12, 5.0, 1, 2)
     a, b = ax[0]
     x = study.element_x[:, 1]

@@ -195,5 +195,6 @@ def command_line(section: Section, vehicle: Vehicle) -> str:
             if value:
                 parts.append(flag)
             continue
-        parts += [flag, f"{value:g}" if isinstance(value, float) else str(value)]
+        # repr: the shortest text that reads back as the same float
+        parts += [flag, repr(value) if isinstance(value, float) else str(value)]
     return " ".join(parts)

@@ -10,13 +10,13 @@ import numpy as np
 from fem.export import write_table_csv
 from loads.analyses.thrust import ReleaseStudy
 from loads.report import figures
+from loads.report.figures import units_of
 from loads.report.output import Column, Output, Table
-from loads.units import SI
 
 
 def thrust_output(study: ReleaseStudy, vehicle: str, out: Path) -> Output:
     """Write ``thrust_release_study.csv`` and ``.png`` under ``out``."""
-    u = study.units or SI
+    u = units_of(study.units)
     out = Path(out)
     F = u.tag("force")
     rows = study.rows()
@@ -71,7 +71,7 @@ def _plot(study: ReleaseStudy, vehicle: str, path: Path) -> figures.SavedFigure:
     """Left: max post-release compression along the vehicle (structure springs as lines,
     tank-model springs as markers). Right: the most loaded spring's load against time
     after release, for every case."""
-    u = study.units or SI
+    u = units_of(study.units)
     fig, ax = figures.new_figure(12, 4.8, 1, 2)
     ax1, ax2 = ax[0]
     names = study.spring_names

@@ -51,8 +51,8 @@ axis, so intervals no wider than that distance converge geometrically). Above
 ``omega = w_u / s`` onto ``s in (0, 1]`` and integrated with the same rule, exact for the
 ``omega^-4`` decay of ``|H|^2`` times a constant PSD.
 
-Units: consistent (SI); ``omega`` rad/s; mass-normalized modes (modal coordinate in
-sqrt(kg) m), so ``G`` is in (N)^2 / kg per unit input PSD.
+Units: consistent (the model's); ``omega`` rad/s; mass-normalized modes (modal coordinate
+in sqrt(mass) length), so ``G`` is in force^2 / mass per unit input PSD.
 """
 
 from __future__ import annotations
@@ -186,7 +186,8 @@ def modal_load(modes: Modes, model: StickModel, stations: np.ndarray,
     lam = float(correlation_length)
     if not (np.isfinite(lam) and lam > L.max()):
         raise InputError("correlation_length", correlation_length,
-                         f"must exceed the longest element ({L.max():.3g} m)")
+                         f"must exceed the longest element ({L.max():.3g}, model length "
+                         "units)")
     rho = np.exp(-np.abs(xq[:, None] - xq[None, :]) / lam)
     G = Wq @ rho @ Wq.T
     return ModalLoad(0.5 * (G + G.T), W, lam)

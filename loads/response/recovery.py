@@ -177,7 +177,7 @@ class TransientLoads:
     Attributes
     ----------
     t : (n_steps,) s
-    element_x : (n_elements, 2) stations of element ends (m)
+    element_x : (n_elements, 2) stations of element ends
     moment, shear : (n_elements, 2, n_steps) N m and N, the sign conventions of
         ``Modes.moment_convention`` / ``shear_convention``
     method : ``"mode_acceleration"``, ``"mode_displacement"`` or ``"direct"``

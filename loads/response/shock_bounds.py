@@ -108,12 +108,12 @@ class ShockBounds:
     Attributes
     ----------
     frequency : (n,) modal frequencies (Hz); zeta : (n,) modal damping ratios.
-    gamma : (n,) participation factors ``Gamma_n = phi_n^T M r`` (kg^0.5 for
+    gamma : (n,) participation factors ``Gamma_n = phi_n^T M r`` (mass^0.5 for
         mass-normalized modes), sign as the modes.
-    displacement_spectrum : (n,) ``SD(f_n)``, relative-displacement spectrum (m).
-    x : (n_nodes,) node stations (m); element_x : (n_elements, 2) element-end stations.
-    modal_deflection : (n_nodes, n) signed modal peaks ``Gamma_n SD_n phi_n(x)`` (m).
-    modal_moment : (n_elements, 2, n) signed modal peaks ``Gamma_n SD_n m_n(x)`` (N m,
+    displacement_spectrum : (n,) ``SD(f_n)``, relative-displacement spectrum (length).
+    x : (n_nodes,) node stations; element_x : (n_elements, 2) element-end stations.
+    modal_deflection : (n_nodes, n) signed modal peaks ``Gamma_n SD_n phi_n(x)``.
+    modal_moment : (n_elements, 2, n) signed modal peaks ``Gamma_n SD_n m_n(x)`` (the
         convention of :data:`beams.conventions.MOMENT_CONVENTION`).
     deflection, moment : :class:`Combination` of the two, per node / element end.
     """
@@ -136,8 +136,8 @@ class ExactPeaks:
 
     Attributes
     ----------
-    deflection : (n_nodes,) max over time of ``|u(x, t)|`` relative to the ground (m).
-    moment : (n_elements, 2) max over time of ``|M(x, t)|`` at each element end (N m).
+    deflection : (n_nodes,) max over time of ``|u(x, t)|`` relative to the ground.
+    moment : (n_elements, 2) max over time of ``|M(x, t)|`` at each element end.
     time_of_moment : (n_elements, 2) when it occurs (s).
     sample_rate : Hz of the (linearly interpolated) record the peaks were sampled at.
     """
@@ -302,12 +302,12 @@ class Conservatism:
     Attributes
     ----------
     record : the record's name; family : its family.
-    moment_station : station of the largest exact moment (m).
+    moment_station : station of the largest exact moment.
     moment_ratio : ratio of each method at that station, by method in :data:`METHODS`.
     moment_ratio_range : (min, max) over element ends with at least a quarter of the
         largest exact moment (smaller ones are near moment nodes, where ratios blow up).
     nose_ratio : deflection ratio at the nose, by method.
-    exact_moment, exact_nose : the exact peaks (N m, m).
+    exact_moment, exact_nose : the exact peaks (moment, length).
     """
 
     record: str
@@ -321,9 +321,9 @@ class Conservatism:
 
     def row(self) -> dict[str, Any]:
         out: dict[str, Any] = {"record": self.record, "family": self.family,
-                               "moment_station_m": self.moment_station,
-                               "exact_moment_Nm": self.exact_moment,
-                               "exact_nose_m": self.exact_nose}
+                               "moment_station": self.moment_station,
+                               "exact_moment": self.exact_moment,
+                               "exact_nose": self.exact_nose}
         for m, r, (lo, hi), rn in zip(METHODS, self.moment_ratio, self.moment_ratio_range,
                                       self.nose_ratio):
             out[f"moment_{m}"] = r

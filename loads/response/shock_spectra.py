@@ -103,6 +103,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy import signal as sps
 
+from fem import checks
 from fem.errors import InputError, ModelError
 from fem.export import write_table_csv
 from fem.transient import ModalTransient, uniform_step
@@ -643,13 +644,7 @@ def _signal(name: str, value: Any) -> np.ndarray:
 
 
 def _rate(value: Any) -> float:
-    try:
-        rate = float(value)
-    except (TypeError, ValueError):
-        raise InputError("sample_rate", value, "must be a number (Hz)") from None
-    if not np.isfinite(rate) or rate <= 0:
-        raise InputError("sample_rate", value, "must be finite and > 0 (Hz)")
-    return rate
+    return checks.positive("sample_rate", value)
 
 
 def _frequencies(value: Any, rate: float) -> np.ndarray:

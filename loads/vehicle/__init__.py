@@ -26,6 +26,7 @@ from loads.vehicle.model import (
     StationTable,
     Tank,
     Vehicle,
+    launcher_of,
 )
 from loads.vehicle.reader import load_vehicle, read_station_table
 
@@ -44,6 +45,7 @@ __all__ = [
     "configuration",
     "default_vehicle",
     "default_vehicle_path",
+    "launcher_of",
     "load_vehicle",
     "read_station_table",
     "vehicle_from",

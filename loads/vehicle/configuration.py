@@ -13,7 +13,7 @@ Units: the vehicle's.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, get_args
 
 import numpy as np
 
@@ -22,12 +22,12 @@ from beams.modes import Modes
 from beams.slosh import cylindrical_tank_slosh
 from fem import checks
 from fem.errors import InputError
-from loads.options import ModesOptions
+from loads.options import Config, ModesOptions
 
 if TYPE_CHECKING:
     from loads.vehicle.model import Stage, Vehicle
 
-CONFIGS = ("launcher", "flight")
+CONFIGS: tuple[str, ...] = get_args(Config)
 # A tank holding less than this fraction of its loaded propellant (the last seconds before
 # burnout) gets no slosh analog: its liquid is a point mass at the tank bottom. The
 # analog's masses would sit a fraction of a millimetre from the bottom station with a

@@ -27,15 +27,16 @@ Units: the vehicle's consistent units (moments in force x length, rad, s).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from typing import Literal
+from dataclasses import dataclass
+from typing import Literal, get_args
 
 import numpy as np
 
 from fem import checks
 from fem.errors import InputError
 
-SWIVEL_EQUATIONS = ("eq22", "eq23")
+SwivelEquation = Literal["eq22", "eq23"]
+SWIVEL_EQUATIONS: tuple[str, ...] = get_args(SwivelEquation)
 
 
 @dataclass(frozen=True)
@@ -123,12 +124,17 @@ class ControlSystem:
     swivel_fraction: float = 1.0
     engine_damping: float = 0.0
     engine_spring: float = 0.0
-    swivel_equation: Literal["eq22", "eq23"] = "eq23"
+    swivel_equation: SwivelEquation = "eq23"
     accept_unstable_compensation: bool = False
 
     def __post_init__(self) -> None:
-        for name in ("gyro_station", "attitude_gain", "rate_gain"):
-            checks.finite(name, getattr(self, name))
+        checks.finite("gyro_station", self.gyro_station)
+        # the convention's gains are positive: a negative one reverses the feedback
+        checks.non_negative("attitude_gain", self.attitude_gain)
+        checks.non_negative("rate_gain", self.rate_gain)
+        if not isinstance(self.accept_unstable_compensation, bool):
+            raise InputError("accept_unstable_compensation", self.accept_unstable_compensation,
+                             "must be true or false")
         checks.non_negative("engine_damping", self.engine_damping)
         checks.non_negative("engine_spring", self.engine_spring)
         if not isinstance(self.actuator, Actuator):
@@ -161,6 +167,3 @@ class ControlSystem:
     @property
     def compensation_unstable(self) -> bool:
         return bool(np.any(self.compensation_poles.real >= 0))
-
-    def with_gains(self, attitude: float, rate: float) -> ControlSystem:
-        return replace(self, attitude_gain=attitude, rate_gain=rate)

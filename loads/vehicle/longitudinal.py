@@ -60,7 +60,7 @@ def longitudinal_model(vehicle: Vehicle, damped: bool = True) -> LongitudinalMod
         for label, x in (("stage gimbal", stage.gimbal), ("launcher x", launcher.x)):
             if top < x < bottom:
                 raise InputError(label, x, f"lies inside a wetted tank wall ({top:.4g} to "
-                                 f"{bottom:.4g} m), which the tank model replaces by one spring")
+                                 f"{bottom:.4g}), which the tank model replaces by one spring")
     length = tb.stations[-1] - tb.stations[0]
     fixed = np.concatenate([tb.stations[tb.stations <= aft], [stage.gimbal, launcher.x]])
     free = np.array([m.x for m in vehicle.masses if m.x <= aft] + [s for p in wet for s in p])

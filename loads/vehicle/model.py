@@ -18,28 +18,19 @@ import hashlib
 import json
 from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
 from fem import checks
-from fem.errors import InputError
+from fem.errors import MISSING, InputError
 from loads.environment.flight_condition import FlightCondition
 from loads.options import Options
 from loads.units import SI, UnitSystem
-from loads.vehicle.configuration import configuration
+from loads.vehicle.configuration import Configuration, configuration
 from loads.vehicle.control import ControlSystem
 
-if TYPE_CHECKING:
-    from loads.vehicle.configuration import Configuration
-
 O = TypeVar("O", bound=Options)
-
-#: Station-table columns, in file order: name and quantity kind.
-COLUMNS: dict[str, str] = {"x_fwd": "length", "x_aft": "length", "EI": "flexural_rigidity",
-                           "KAG": "force", "EA": "force", "rhoA": "mass_per_length",
-                           "rhoI": "rotary_inertia_per_length", "diameter": "length"}
-
 
 def item_label(kind: str, index: int, name: str = "") -> str:
     """How errors name the ``index``-th (0-based) item of a file's ``[[kind]]`` array:
@@ -195,7 +186,7 @@ class Stage:
     aft_station: float
 
     def __post_init__(self) -> None:
-        checks.integer("number", self.number)
+        checks.integer("number", self.number, minimum=1)
         checks.non_negative("ignition", self.ignition)
         checks.positive("burn_time", self.burn_time)
         checks.positive("thrust", self.thrust)
@@ -246,7 +237,8 @@ class Longitudinal:
         nu = checks.finite("nu", self.nu)
         if not 0.0 < nu < 0.5:
             raise InputError("nu", self.nu, "must lie in (0, 0.5)")
-        damping = tuple(checks.ratio(f"damping[{i}]", z) for i, z in enumerate(self.damping))
+        damping = tuple(checks.ratio(f"damping[{i}]", z)
+                        for i, z in enumerate(_items("damping", self.damping, (int, float))))
         object.__setattr__(self, "damping", damping)
         checks.positive("rise_time", self.rise_time)
 
@@ -303,26 +295,23 @@ class Vehicle:
     source: Source | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        _text("name", self.name)
+        # fields are named as the file names them, so that one message serves both
+        _text("[vehicle] name", self.name)
         if not isinstance(self.units, UnitSystem):
-            raise InputError("units", self.units, "must be a loads.units.UnitSystem")
+            raise InputError("[vehicle] units", self.units, "must be a loads.units.UnitSystem")
         if not isinstance(self.table, StationTable):
             raise InputError("table", type(self.table).__name__, "must be a StationTable")
-        checks.integer("elements_per_bay", self.elements_per_bay, minimum=1)
+        checks.integer("[vehicle] elements_per_bay", self.elements_per_bay, minimum=1)
         g = self.units.gravity if self.gravity is None else self.gravity
-        object.__setattr__(self, "gravity", checks.positive("gravity", g))
+        object.__setattr__(self, "gravity", checks.positive("[vehicle] gravity", g))
         for name, kind in (("masses", PointItem), ("joints", JointItem), ("tanks", Tank),
                            ("stages", Stage), ("flight_conditions", FlightCondition),
                            ("settings", Options)):
-            items = tuple(getattr(self, name))
-            for i, it in enumerate(items):
-                if not isinstance(it, kind):
-                    raise InputError(f"{name}[{i}]", type(it).__name__,
-                                     f"must be a {kind.__name__}")
-            object.__setattr__(self, name, items)
+            object.__setattr__(self, name, _items(name, getattr(self, name), kind))
         object.__setattr__(self, "stages", tuple(sorted(self.stages, key=lambda s: s.ignition)))
+        times = _items("[analysis] flight_times", self.flight_times, (int, float))
         object.__setattr__(self, "flight_times", tuple(
-            checks.non_negative(f"flight_times[{i}]", t) for i, t in enumerate(self.flight_times)))
+            checks.non_negative(f"[analysis] flight_times[{i}]", t) for i, t in enumerate(times)))
         for name, part in (("launcher", Launcher), ("longitudinal", Longitudinal),
                            ("control", ControlSystem)):
             val = getattr(self, name)
@@ -406,6 +395,26 @@ class Vehicle:
         return hashlib.sha256(blob.encode()).hexdigest()
 
 
+def _items(name: str, value: Any, kind: type | tuple[type, ...]) -> tuple:
+    """``value`` as a tuple of ``kind``, or an error naming what is there instead."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, (tuple, list)):
+        raise InputError(name, type(value).__name__, "must be a tuple (or list) of "
+                         + (kind.__name__ if isinstance(kind, type) else "numbers"))
+    for i, it in enumerate(value):
+        if isinstance(it, bool) or not isinstance(it, kind):
+            raise InputError(f"{name}[{i}]", type(it).__name__, "must be a "
+                             + (kind.__name__ if isinstance(kind, type) else "number"))
+    return tuple(value)
+
+
+def launcher_of(vehicle: Vehicle) -> Launcher:
+    """The vehicle's launcher, or an error saying the analysis needs one."""
+    if vehicle.launcher is None:
+        raise InputError("launcher", MISSING, "the vehicle has no [launcher] table: the "
+                         "ground analyses need the vehicle standing on one")
+    return vehicle.launcher
+
+
 def _text(field_name: str, value: Any) -> None:
     if not isinstance(value, str):
         raise InputError(field_name, value, "must be text")
@@ -464,11 +473,15 @@ def _check_assembly(v: Vehicle) -> None:
                          first.aft_station, f"must be the aft end of the station table "
                          f"({x1:g}): bays aft of it would belong to no stage")
     tank_stages = set(numbers)
+    names = [t.name for t in v.tanks]
     spans = []
     for i, t in enumerate(v.tanks):
         where = item_label("tank", i, t.name)
         _on(f"{where} top", t.top, x0, x1)
         _on(f"{where} bottom", t.bottom, x0, x1)
+        if names.count(t.name) > 1:
+            raise InputError(f"{where} name", t.name, "is the name of another tank (the "
+                             "propellant is tracked by tank name)")
         if t.stage not in tank_stages:
             raise InputError(f"{where} stage", t.stage, "names no [[stage]] (stages: "
                              + ", ".join(map(str, numbers)) + ")")
@@ -488,15 +501,19 @@ def _check_assembly(v: Vehicle) -> None:
             v.stage_at(time)
         except InputError as err:
             raise InputError(f"[analysis] flight_times[{i}]", time, err.expected) from None
-    names = [c.name for c in v.flight_conditions]
+    cnames = [c.name for c in v.flight_conditions]
     for i, c in enumerate(v.flight_conditions):
         where = item_label("flight_condition", i, c.name)
-        if c.name and names.count(c.name) > 1:
+        if c.name and cnames.count(c.name) > 1:
             raise InputError(f"{where} name", c.name, "is used by two flight conditions")
         try:
-            v.stage_at(c.time)
+            stage = v.stage_at(c.time)
         except InputError as err:
             raise InputError(f"{where} time", c.time, err.expected) from None
+        if v.control is not None and v.control.gyro_station > stage.aft_station:
+            raise InputError("[control] gyro_station", v.control.gyro_station,
+                             f"lies aft of the stack flying at {where} (stage "
+                             f"{stage.number}, aft end {stage.aft_station:g})")
     if v.control is not None:
         _on("[control] gyro_station", v.control.gyro_station, x0, x1)
     kinds = [type(o) for o in v.settings]

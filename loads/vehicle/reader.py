@@ -153,6 +153,8 @@ def read_station_table(path: str | Path, text: str | None = None) -> StationTabl
     header = [h.strip() for h in rows[0]]
     valid = [c for c, _, _ in schema.CSV_COLUMNS]
     for h in header:
+        if header.count(h) > 1:
+            raise InputError(f"{path.name} line {lines[0][0]} column", h, "is given twice")
         if h not in valid:
             raise InputError(f"{path.name} line {lines[0][0]} column", h,
                              "unknown" + did_you_mean(h, valid))
@@ -226,7 +228,7 @@ def _read_text(path: Path, what: str) -> str:
     if b"\0" in raw:
         raise InputError(what, str(path), "is a binary file, not text")
     try:
-        return raw.decode("utf-8")
+        return raw.decode("utf-8-sig")  # a byte-order mark, as some editors write, is dropped
     except UnicodeDecodeError as err:
         raise InputError(what, str(path), f"is not UTF-8 text (byte {err.start})") from None
 

@@ -14,7 +14,8 @@ from dataclasses import MISSING, dataclass, fields
 from typing import Any, Literal
 
 from loads.options import ANALYSIS_OPTIONS, Options
-from loads.units import unit_system
+from loads.units import UNIT_SYSTEMS, unit_system
+from loads.vehicle.control import SWIVEL_EQUATIONS
 
 FORMAT_VERSION = 1
 
@@ -101,7 +102,7 @@ VEHICLE = Table("vehicle", False, (
     Key("format", "integer", None, FORMAT_VERSION, "version of this format"),
     Key("name", "text", None, Described("the file name"), "vehicle name for tables and titles"),
     Key("units", "text", None, "SI", "unit system of every number in both files",
-        ("SI", "US-ft", "US-in")),
+        UNIT_SYSTEMS),
     Key("stations", "text", None, REQUIRED, "station CSV, relative to this file"),
     Key("elements_per_bay", "integer", None, 4, "equal Timoshenko elements per bay "
         "(attachments add nodes)"),
@@ -186,7 +187,7 @@ CONTROL = Table("control", False, (
     Key("engine_damping", "number", "rotational_damping", 0.0, "B_e at the gimbal"),
     Key("engine_spring", "number", "rotational_stiffness", 0.0, "K_e at the gimbal"),
     Key("swivel_equation", "text", None, "eq23", "engine equation of the seed",
-        ("eq22", "eq23")),
+        SWIVEL_EQUATIONS),
     Key("accept_unstable_compensation", "bool", None, False, "analyse an unstable G_c on "
         "purpose"),
 ), "autopilot and thrust-vector control (engines: the heaviest point mass aft of the "

@@ -4,7 +4,8 @@ A *body* is the part of a stick model between two joints (or an end and a joint)
 payload and the burned-out motor of a two-body rocket. Its mass properties are exact
 integrals of the station table (piecewise-constant ``rhoA``, ``rhoI``) plus the point
 and slosh masses on it; an item exactly at a joint belongs to the forward body (as in
-the stick model, where items at a joint act on the forward section).
+the stick model, where items at a joint act on the forward section), so a body is
+``(x_fwd, x_aft]``, the first one ``[x_fwd, x_aft]``.
 """
 
 from __future__ import annotations
@@ -30,10 +31,10 @@ class PartProperties:
 
 
 def segment_properties(model: StickModel, x_fwd: float, x_aft: float,
-                       closed_aft: bool = False) -> MassProperties:
+                       closed_fwd: bool = False) -> MassProperties:
     """Exact mass, CG and pitch inertia about the CG of the model between two stations:
-    point and slosh masses at ``x_fwd`` count, those at ``x_aft`` only if
-    ``closed_aft`` (the vehicle's aft end)."""
+    point and slosh masses at ``x_aft`` count, those at ``x_fwd`` only if ``closed_fwd``
+    (the nose)."""
     st = np.asarray(model.stations, float)
     a = np.clip(st[:-1], x_fwd, x_aft)
     b = np.clip(st[1:], x_fwd, x_aft)
@@ -43,7 +44,7 @@ def segment_properties(model: StickModel, x_fwd: float, x_aft: float,
     m2 = float(np.sum(rhoA * (b**3 - a**3) / 3 + rhoI * (b - a)))
 
     def inside(x: float) -> bool:
-        return x_fwd <= x < x_aft or (closed_aft and x == x_aft)
+        return x_fwd < x <= x_aft or (closed_fwd and x == x_fwd)
 
     for p in model.masses:
         if inside(p.x):
@@ -73,5 +74,5 @@ def body_properties(vehicle: Vehicle) -> list[PartProperties]:
     cuts = sorted({j.x for j in vehicle.joints})
     edges = [x0, *cuts, x1]
     return [PartProperties(f"body {k + 1}", a, b,
-                           segment_properties(model, a, b, closed_aft=k == len(edges) - 2))
+                           segment_properties(model, a, b, closed_fwd=k == 0))
             for k, (a, b) in enumerate(zip(edges, edges[1:]))]

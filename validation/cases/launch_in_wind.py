@@ -83,13 +83,13 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
     )
     table = _table(study, peak_exact_ends)
     fig = plot_release(study)
-    wind_text = study.wind.describe() if study.wind is not None else "given loads"
+    wind_text = study.wind.describe("m") if study.wind is not None else "given loads"
     fig.suptitle(f"{vehicle.name}: launch in a wind ({wind_text})", fontsize=10)
     path = save(fig, "launch_in_wind", figures, dpi=120)
     w = study.wind
     assert w is not None
     text = f"""
-The default vehicle stands on its launcher in a steady wind ({w.describe()}, C_D
+The default vehicle stands on its launcher in a steady wind ({w.describe("m")}, C_D
 {w.drag_coefficient:g}, launcher base {vehicle.launcher.height if vehicle.launcher else 0:g} m
 above the ground; total drag {w.total_drag() / 1e3:.2f} kN), bent by the drag with
 gravity's beam-column effect. At release it is free-free with the drag still acting and
