@@ -115,8 +115,8 @@ def _moments_png(res: GroundWindLoads, sweep: SpeedSweep, vehicle: str, path: Pa
               (res.lift_peak, "peak osc. lift"), (res.resultant, "resultant eq. 46"))
     div, unit = figures.scale_of(u, "moment", res.resultant)
     for y, lab in curves:
-        ax[0, 0].plot(res.base_station - x, y.ravel() / div, label=lab)
-    ax[0, 0].set_xlabel(f"distance from base ({u.length})")
+        ax[0, 0].plot(x, y.ravel() / div, label=lab)
+    figures.station_axis(ax[0, 0], u)
     ax[0, 0].set_ylabel(f"bending moment ({unit})")
     ax[0, 0].set_title(res.wind.describe(u.length), fontsize=9)
     figures.finish(ax[0, 0])
@@ -132,8 +132,8 @@ def _moments_png(res: GroundWindLoads, sweep: SpeedSweep, vehicle: str, path: Pa
     fig.suptitle(f"{vehicle}: ground-wind moments", fontsize=10)
     return figures.save(fig, path, (
         "Left: steady-drag, peak oscillatory drag and lift, and resultant bending moment "
-        "against the distance from the launcher support. Right: the same at the base "
-        "against the mean wind speed."))
+        "along the vehicle on its launcher. Right: the same at the base against the mean "
+        "wind speed."))
 
 
 def _psd_png(res: GroundWindLoads, path: Path) -> figures.SavedFigure:
