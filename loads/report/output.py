@@ -89,10 +89,6 @@ class Table:
         return (f"<table><caption>{e(self.caption)}</caption><thead><tr>{head}</tr></thead>"
                 f"<tbody>{rows}</tbody></table>{note}")
 
-    def records(self) -> list[dict[str, Any]]:
-        """Rows as dicts keyed by column heading (for JSON)."""
-        return [{c.heading: v for c, v in zip(self.columns, r)} for r in self.rows]
-
 
 @dataclass(frozen=True)
 class Figure:

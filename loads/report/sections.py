@@ -13,7 +13,7 @@ from typing import Any
 from loads.analyses.flight import flight_analysis
 from loads.analyses.ground_wind import GroundWindLoads, ground_wind_loads, resultant_vs_speed
 from loads.analyses.modes import modes_analysis
-from loads.analyses.release import launch_in_wind, swing_options
+from loads.analyses.release import launch_in_wind
 from loads.analyses.shock import shock_analysis
 from loads.analyses.thrust import release_study
 from loads.options import (
@@ -96,10 +96,9 @@ def _run_ground_wind(vehicle: Vehicle, options: GroundWindOptions, out: Path, do
 
 def _run_release(vehicle: Vehicle, options: ReleaseOptions, out: Path, done: Done):
     gw = done.get("ground-wind")
-    reuse = gw if isinstance(gw, GroundWindLoads) else None
-    if reuse is not None and reuse.options != swing_options(vehicle, options):
-        reuse = None
-    st = launch_in_wind(vehicle, options, ground_wind=reuse)
+    # launch_in_wind reuses it only if it was run with the swing's options
+    st = launch_in_wind(vehicle, options,
+                        ground_wind=gw if isinstance(gw, GroundWindLoads) else None)
     return st, release_output(st, vehicle.name, out)
 
 
