@@ -1,12 +1,13 @@
 """Lateral stick model of a missile: Timoshenko beam elements, point masses, slosh
-spring-masses, joints and supports; modes, static response and mass properties.
+spring-masses, line masses (:mod:`beams.liquid` spreads a tank's liquid), joints and
+supports; modes, static response and mass properties.
 
 Units: consistent units (SI in examples). Coordinates and sign conventions are set once
 in :mod:`beams.conventions`: station ``x`` from the nose tip, positive aft; ``u``
 lateral deflection; ``psi`` section rotation.
 """
 
-from beams.attachments import Clamp, GroundSpring, Joint, PointMass, SloshMass
+from beams.attachments import Clamp, GroundSpring, Joint, LineMass, PointMass, SloshMass
 from beams.model import StickModel
 from beams.modes import Modes
 from beams.properties import MassProperties
@@ -16,6 +17,7 @@ __all__ = [
     "Clamp",
     "GroundSpring",
     "Joint",
+    "LineMass",
     "MassProperties",
     "Modes",
     "PointMass",

@@ -24,6 +24,9 @@ class Assembled:
     ----------
     mesh : Mesh
     phi : shear parameter of each element
+    rhoA, rhoI : (n_elements,) mass and rotary inertia per length of each element, line
+        masses included (:func:`element_mass_per_length`): what every distributed-mass
+        consumer reads (mass matrix, axial load, NASTRAN deck)
     k_element, m_element : (n_elements, 4, 4) beam element stiffness and mass
     stiffness : structure stiffness (beam, joints, slosh springs; not the supports)
     mass : mass (beam, point masses, slosh masses)
@@ -36,6 +39,8 @@ class Assembled:
 
     mesh: Mesh
     phi: np.ndarray
+    rhoA: np.ndarray
+    rhoI: np.ndarray
     k_element: np.ndarray
     m_element: np.ndarray
     stiffness: sparse.csr_array
@@ -54,7 +59,7 @@ class Assembled:
 
 def assemble_model(model: StickModel, extra_stations: tuple[float, ...] = ()) -> Assembled:
     """Mesh ``model`` (nodes at every attachment and at ``extra_stations``) and assemble."""
-    stations = [a.x for a in model.attachments()] + list(extra_stations)
+    stations = list(model.node_stations()) + list(extra_stations)
     mesh = build_mesh(
         model.stations, model.elements_per_bay, np.array(stations, float),
         joints=np.array([j.x for j in model.joints]),
@@ -63,7 +68,8 @@ def assemble_model(model: StickModel, extra_stations: tuple[float, ...] = ()) ->
     L, bay = mesh.length, mesh.bay
     phi = element.shear_parameter(model.EI[bay], model.KAG[bay], L)
     k_el = element.stiffness(model.EI[bay], model.KAG[bay], L)
-    m_el = element.mass(model.rhoA[bay], model.rhoI[bay], L, phi)
+    rhoA, rhoI = element_mass_per_length(model, mesh)
+    m_el = element.mass(rhoA, rhoI, L, phi)
     n_dof = mesh.dofs.n_dof
 
     beam_k = ElementTable(mesh.element_dofs, k_el)
@@ -96,6 +102,8 @@ def assemble_model(model: StickModel, extra_stations: tuple[float, ...] = ()) ->
     return Assembled(
         mesh=mesh,
         phi=phi,
+        rhoA=rhoA,
+        rhoI=rhoI,
         k_element=k_el,
         m_element=m_el,
         stiffness=assemble(n_dof, [beam_k, slosh_k, joint_k]),
@@ -107,6 +115,33 @@ def assemble_model(model: StickModel, extra_stations: tuple[float, ...] = ()) ->
         slosh_dofs=slosh_dofs,
         slosh_nodes=slosh_nodes,
     )
+
+
+def element_mass_per_length(model: StickModel, mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """``rhoA`` (kg/m) and ``rhoI`` (kg m) of each element of ``mesh``: its bay's values
+    plus the line masses covering it (:func:`line_mass_per_length`). Read-only arrays."""
+    line_a, line_i = line_mass_per_length(model, mesh)
+    rhoA = model.rhoA[mesh.bay] + line_a
+    rhoI = model.rhoI[mesh.bay] + line_i
+    rhoA.setflags(write=False)
+    rhoI.setflags(write=False)
+    return rhoA, rhoI
+
+
+def line_mass_per_length(model: StickModel, mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """Mass and rotary inertia per length that the line masses add to each element.
+
+    The mesh has a node at each line-mass end, so an element lies wholly inside or
+    wholly outside a line; its midpoint tells which (exact: the ends are nodes, and the
+    merge tolerance of the mesh is far below any element length).
+    """
+    mid = 0.5 * (mesh.x[:-1] + mesh.x[1:])
+    mass, rotary = np.zeros(mid.size), np.zeros(mid.size)
+    for line in model.line_masses:
+        inside = (mid > line.x0) & (mid < line.x1)
+        mass[inside] += line.mass_per_length
+        rotary[inside] += line.rotary_per_length
+    return mass, rotary
 
 
 def _diagonal_table(dofs, values) -> ElementTable:

@@ -34,6 +34,44 @@ class PointMass:
 
 
 @dataclass(frozen=True)
+class LineMass:
+    """Mass distributed uniformly over the stations ``[x0, x1]``, with rotary inertia.
+
+    ``mass_per_length`` in kg/m (> 0) and ``rotary_per_length`` in kg m (>= 0: the pitch
+    moment of inertia per length about the beam axis, as the bays' ``rhoI``). The mesh
+    puts nodes at ``x0`` and ``x1`` and every element in between carries the line mass
+    on top of its bay's ``rhoA`` and ``rhoI``; several line masses make a
+    piecewise-constant distribution (they add where they overlap).
+    """
+
+    x0: float
+    x1: float
+    mass_per_length: float
+    rotary_per_length: float = 0.0
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        label = self.name or "line mass"
+        finite(f"x0 ({label})", self.x0)
+        finite(f"x1 ({label})", self.x1)
+        if not self.x1 > self.x0:
+            raise InputError(f"x1 ({label})", self.x1, f"must be > x0 = {self.x0}")
+        positive(f"mass_per_length ({label} on [{self.x0}, {self.x1}])",
+                 self.mass_per_length)
+        non_negative(f"rotary_per_length ({label} on [{self.x0}, {self.x1}])",
+                     self.rotary_per_length)
+
+    @property
+    def length(self) -> float:
+        return float(self.x1 - self.x0)
+
+    @property
+    def mass(self) -> float:
+        """Total mass ``mass_per_length (x1 - x0)`` (kg)."""
+        return float(self.mass_per_length * self.length)
+
+
+@dataclass(frozen=True)
 class SloshMass:
     """First-mode slosh spring-mass of a tank, attached at station ``x``.
 

@@ -7,7 +7,7 @@ compression at a section is then
 
 .. math::  P(x) = a\, m_{fwd}(x) - T\, H(x - x_r),
 
-with ``m_fwd`` the mass forward of ``x`` (distributed, point and slosh masses), so
+with ``m_fwd`` the mass forward of ``x`` (distributed, line, point and slosh masses), so
 ``P`` is linear along each element and jumps at lumped masses and at ``x_r``
 (seed 001, definition of ``P`` after eq. 5).
 
@@ -75,7 +75,11 @@ def axial_state(
     asm: Assembled, rhoA_element: np.ndarray, acceleration: float,
     reaction_station: float, follower: bool,
 ) -> AxialState:
-    """Compression distribution and axial stiffness terms for acceleration ``a``."""
+    """Compression distribution and axial stiffness terms for acceleration ``a``.
+
+    ``rhoA_element`` is the mass per length of each element: pass ``asm.rhoA`` (bay
+    values plus line masses; ``model.rhoA[asm.mesh.bay]`` misses the line masses).
+    """
     mesh = asm.mesh
     L = mesh.length
     a = float(acceleration)
@@ -124,7 +128,7 @@ def axial_condition(model: StickModel, asm: Assembled, a: float,
     """The axial state of ``model`` (assembled as ``asm``) under axial acceleration ``a``:
     a fixed-direction reaction at ``thrust_station`` (default the aft end) when the
     model is supported (``n_rigid == 0``), a follower thrust there when it is free."""
-    rhoA = model.rhoA[asm.mesh.bay]
+    rhoA = asm.rhoA  # line masses included
     if n_rigid == 0:
         station = model.stations[-1] if thrust_station is None else thrust_station
         return axial_state(asm, rhoA, a, station, follower=False)

@@ -7,7 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from beams.attachments import Clamp, GroundSpring, Joint, PointMass, SloshMass
+from beams.attachments import Clamp, GroundSpring, Joint, LineMass, PointMass, SloshMass
+from beams.mesh import MERGE_TOL
 from fem.checks import finite, integer, number, positive, real_array
 from fem.errors import InputError
 
@@ -62,10 +63,14 @@ class StickModel:
         Equal elements per bay (attachment stations add nodes on top of these).
 
     Attachments are added with the ``add_*``/``clamp``/``pin`` methods, each returning a
-    new model. A scalar property is broadcast to every bay. At a joint station the lateral
-    deflection is shared, and every rotational item placed there (a point mass's pitch
-    inertia, a rotational spring, the slosh coupling, a point couple, a follower thrust)
-    acts on the section just *forward* of the joint; a clamp holds both sections.
+    new model. A line mass (:meth:`add_line_mass`) adds to ``rhoA`` and ``rhoI`` of every
+    element it covers, for every use of them (mass matrix, mass properties, axial load,
+    inertia relief, NASTRAN deck): the per-element values are built once, in
+    :func:`beams.assembly.element_mass_per_length`. A scalar property is broadcast to
+    every bay. At a joint station the lateral deflection is shared, and every
+    rotational item placed there (a point mass's pitch inertia, a rotational spring, the
+    slosh coupling, a point couple, a follower thrust) acts on the section just
+    *forward* of the joint; a clamp holds both sections.
     """
 
     stations: np.ndarray
@@ -81,6 +86,7 @@ class StickModel:
     springs: tuple[GroundSpring, ...] = ()
     joints: tuple[Joint, ...] = ()
     clamps: tuple[Clamp, ...] = ()
+    line_masses: tuple[LineMass, ...] = ()  # last: positional construction unchanged
     name: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
@@ -111,6 +117,8 @@ class StickModel:
             raise InputError("elements_per_bay", self.elements_per_bay, "must be an integer >= 1")
         for a in self.attachments():
             self._check_on_beam(a)
+        for line in self.line_masses:
+            self._check_line(line)
         joint_x = [j.x for j in self.joints]
         if len(set(joint_x)) != len(joint_x):
             raise InputError("joints", joint_x, "two joints at one station")
@@ -147,6 +155,13 @@ class StickModel:
         """Point mass (kg) with pitch inertia about its own center (kg m^2) at ``x``."""
         return replace(self, masses=self.masses + (PointMass(x, mass, inertia, name),))
 
+    def add_line_mass(self, x0: float, x1: float, mass_per_length: float,
+                      rotary_per_length: float = 0.0, name: str = "") -> StickModel:
+        """Mass per length (kg/m) and rotary inertia per length (kg m), uniform over the
+        stations ``[x0, x1]``, added to the bays' ``rhoA`` and ``rhoI`` there."""
+        line = LineMass(x0, x1, mass_per_length, rotary_per_length, name)
+        return replace(self, line_masses=self.line_masses + (line,))
+
     def add_slosh(self, x: float, mass: float, stiffness: float, name: str = "") -> StickModel:
         """Slosh spring-mass (kg, N/m) attached at ``x``."""
         return replace(self, slosh=self.slosh + (SloshMass(x, mass, stiffness, name),))
@@ -168,18 +183,37 @@ class StickModel:
         return replace(self, KAG=np.full_like(self.KAG, np.inf))
 
     def without_rotary_inertia(self) -> StickModel:
-        """Rotary inertia off (``rhoI = 0``)."""
-        return replace(self, rhoI=np.zeros_like(self.rhoI))
+        """Rotary inertia off (``rhoI = 0``, and the line masses' rotary inertia per
+        length with it; point masses keep theirs)."""
+        lines = tuple(replace(m, rotary_per_length=0.0) for m in self.line_masses)
+        return replace(self, rhoI=np.zeros_like(self.rhoI), line_masses=lines)
 
     def free(self) -> StickModel:
         """The same vehicle with every support (clamps, springs to ground) removed."""
         return replace(self, clamps=(), springs=())
 
     def attachments(self) -> tuple:
+        """The items at one station each (line masses, which span two, are apart)."""
         return self.masses + self.slosh + self.springs + self.joints + self.clamps
+
+    def node_stations(self) -> tuple[float, ...]:
+        """Stations where the mesh needs a node: attachments and line-mass ends."""
+        ends = [x for m in self.line_masses for x in (m.x0, m.x1)]
+        return tuple(float(a.x) for a in self.attachments()) + tuple(ends)
 
     def _check_on_beam(self, a) -> None:
         check_station(self, f"{type(a).__name__} x", a.x)
+
+    def _check_line(self, line: LineMass) -> None:
+        label = line.name or "line mass"
+        check_station(self, f"LineMass x0 ({label})", line.x0)
+        check_station(self, f"LineMass x1 ({label})", line.x1)
+        # Ends closer than the mesh's merge tolerance would share one node: the line
+        # would cover no element and its mass would be lost.
+        if line.length <= MERGE_TOL * self.length:
+            raise InputError(f"LineMass x1 ({label})", line.x1,
+                             f"must lie more than {MERGE_TOL:g} of the beam length "
+                             f"aft of x0 = {line.x0}")
 
     # --- analyses ----------------------------------------------------------------
 

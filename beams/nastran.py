@@ -29,9 +29,13 @@ What each item becomes (``i`` = beam node, ``k`` = attachment index)
       blank = infinite when ``KAG = inf``), ``RHO = rhoA/A``, ``NSM = 0``. Any positive
       ``E, G`` reproduce ``EI, KAG, EA, rhoA`` exactly; they only set how the products
       are split.
-    * rotary inertia ``rhoI``: PBAR has no field for the section's mass moment of inertia
-      in bending, so it is lumped, ``rhoI L / 2`` per element end, in ``CONM2`` ``I33``
-      at the grids (the rigid-body sum ``int rhoI dx`` is exact).
+    * line masses: the elements they cover get a copy of their bay's PBAR (ids from
+      ``LINE_PBAR0 + 1``, one per bay and line-mass value) with ``NSM`` = the line mass
+      per length, so ``RHO A + NSM`` is the element's ``rhoA``.
+    * rotary inertia ``rhoI`` (line masses' included): PBAR has no field for the
+      section's mass moment of inertia in bending, so it is lumped, ``rhoI L / 2`` per
+      element end, in ``CONM2`` ``I33`` at the grids (the rigid-body sum
+      ``int rhoI dx`` is exact).
     * point mass: ``CONM2`` (``M``, ``I33`` = pitch inertia about its own centre).
     * slosh mass: its own ``GRID`` at the attachment station (only ``T2`` free, plus
       ``T1`` tied to the beam by an ``RBE2`` when ``axial=True``), a ``CONM2`` and a
@@ -80,7 +84,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from beams.assembly import assemble_model
+from beams.assembly import assemble_model, line_mass_per_length
 from fem import checks
 from fem.errors import InputError
 
@@ -101,6 +105,7 @@ JOINT_GRID0 = 100_000  # joint at beam node i: aft-section grid JOINT_GRID0 + i 
 SLOSH_GRID0 = 200_000  # slosh mass k: grid SLOSH_GRID0 + k + 1
 CONM2_EID0, CELAS2_EID0, RBE2_EID0 = 100_000, 200_000, 300_000
 MAX_BEAM_NODES = JOINT_GRID0 - 1
+LINE_PBAR0 = 100_000  # PBAR of a bay under line masses: LINE_PBAR0 + 1, + 2, ...
 SPC_SET, EIGRL_SET = 1, 10
 DECK_SUFFIXES = (".bdf", ".dat", ".nas", ".blk")
 
@@ -194,12 +199,13 @@ def build_deck(
         deck.add_grid(int(fwd[i]), [float(x), 0.0, 0.0], ps=held,
                       comment=f" beam node {i + 1}: station x = {x:.6f}")
     _write_sections(deck, model, sections)
+    pid = _write_line_sections(deck, model, sections, asm)
     for e in range(n_nodes - 1):
-        deck.add_cbar(e + 1, int(mesh.bay[e]) + 1, [int(aft[e]), int(fwd[e + 1])],
+        deck.add_cbar(e + 1, int(pid[e]), [int(aft[e]), int(fwd[e + 1])],
                       [0.0, 1.0, 0.0], None)
     ids = _Counter()
     _write_joints(deck, spring, model, mesh, fwd, aft, held, ids)
-    _write_masses(deck, model, mesh, fwd, aft, ids)
+    _write_masses(deck, model, asm, fwd, aft, ids)
     _write_slosh(deck, spring, model, mesh, fwd, axial, ids)
     _write_supports(deck, spring, model, mesh, fwd, aft, ids)
     if n_modes is not None:
@@ -271,10 +277,11 @@ class DeckReadBack:
         length: pyNastran's mass properties put each bar's mass at its centre, while
         the bar's own line inertia is part of the rigid-body inertia (and of NASTRAN's
         weight summary with coupled mass).
-    EI, KAG, EA, rhoA : per PBAR (= per bay, in id order): ``E I1``, ``K1 A G`` (``inf``
-        for a blank K1), ``E A``, ``RHO A + NSM``.
+    EI, KAG, EA, rhoA : per PBAR in id order (one per bay, then those of elements under
+        line masses): ``E I1``, ``K1 A G`` (``inf`` for a blank K1), ``E A``,
+        ``RHO A + NSM``.
     rotary_inertia : sum of the CONM2 ``I33`` on beam grids without a point mass
-        ``M`` (the lumped ``int rhoI dx``).
+        ``M`` (the lumped ``int rhoI dx``, line masses included).
     n_grids, n_bars, n_conm2, n_celas2 : card counts.
     """
 
@@ -435,6 +442,8 @@ def _header(model: StickModel, title: str, source: str, s: SectionMap, axial: bo
         f"   PBAR A = {'EA/E' if s.area_from == 'EA' else '8 EI/(E d^2) (thin tube)'}, "
         "I1 = I2 = EI/E, J = 2 I1, K1 = K2 = KAG/(G A), RHO = rhoA/A",
         "   rhoI (section rotary inertia) lumped as CONM2 I33 at the grids",
+    ] + ([f"   line masses: NSM of PBARs {LINE_PBAR0 + 1}.. (copies of their bay's PBAR);"
+          " their rotary inertia lumped as rhoI"] if model.line_masses else []) + [
         " bar mass differs from the Timoshenko consistent mass in elastic modes only;",
         " no axial preload (geometric stiffness) is in this deck",
     ]
@@ -467,6 +476,28 @@ def _write_sections(deck: Any, model: StickModel, s: SectionMap) -> None:
                       i2=float(s.inertia[b]), j=float(s.torsion[b]), k1=k, k2=k)
 
 
+def _write_line_sections(deck: Any, model: StickModel, s: SectionMap, asm: Any
+                         ) -> np.ndarray:
+    """PBARs with ``NSM`` for the elements under line masses; the PBAR id of every
+    element (its bay's where no line mass covers it)."""
+    mesh = asm.mesh
+    nsm = line_mass_per_length(model, mesh)[0]
+    pid = mesh.bay + 1
+    under = np.flatnonzero(nsm > 0)
+    keys = sorted({(int(mesh.bay[e]), float(nsm[e])) for e in under})
+    for k, (b, value) in enumerate(keys):
+        k1 = None if np.isinf(s.shear_factor[b]) else float(s.shear_factor[b])
+        deck.add_pbar(LINE_PBAR0 + k + 1, b + 1, A=float(s.area[b]), i1=float(s.inertia[b]),
+                      i2=float(s.inertia[b]), j=float(s.torsion[b]), k1=k1, k2=k1,
+                      nsm=value,
+                      comment=_fit(f"bay {b + 1} under line masses: NSM = {value:.6e} "
+                                   "(line mass per length)"))
+    index = {key: LINE_PBAR0 + k + 1 for k, key in enumerate(keys)}
+    for e in under:
+        pid[e] = index[(int(mesh.bay[e]), float(nsm[e]))]
+    return pid
+
+
 def _write_joints(deck: Any, spring: Any, model: StickModel, mesh: Any, fwd: np.ndarray,
                   aft: np.ndarray, held: str, ids: _Counter) -> None:
     tied = "2" if "1" in held else "12"
@@ -481,8 +512,9 @@ def _write_joints(deck: Any, spring: Any, model: StickModel, mesh: Any, fwd: np.
                c1=6, c2=6, comment=f" joint rotational stiffness at x = {j.x:g}")
 
 
-def _write_masses(deck: Any, model: StickModel, mesh: Any, fwd: np.ndarray,
+def _write_masses(deck: Any, model: StickModel, asm: Any, fwd: np.ndarray,
                   aft: np.ndarray, ids: _Counter) -> None:
+    mesh = asm.mesh
     for p in model.masses:
         deck.add_conm2(ids("CONM2"), int(fwd[mesh.node_at(p.x)]), float(p.mass),
                        I=[0.0, 0.0, 0.0, 0.0, 0.0, float(p.inertia)],
@@ -490,7 +522,7 @@ def _write_masses(deck: Any, model: StickModel, mesh: Any, fwd: np.ndarray,
                                     "(I33 = pitch inertia about its centre)"))
     # rhoI L / 2 to each end of every element: the element start is the aft section at
     # a joint, its end the forward section of the next node.
-    half = 0.5 * model.rhoI[mesh.bay] * mesh.length
+    half = 0.5 * asm.rhoI * mesh.length
     grids = np.concatenate([aft[:-1], fwd[1:]])
     order, lumps = np.unique(grids, return_inverse=True)
     inertia = np.bincount(lumps, weights=np.concatenate([half, half]))

@@ -17,10 +17,10 @@ class MassProperties:
 
     Attributes
     ----------
-    mass : total mass (kg): beam, point masses and slosh masses.
+    mass : total mass (kg): beam (line masses included), point masses and slosh masses.
     cg : CG station (m from the nose, positive aft).
     pitch_inertia : pitch moment of inertia about the CG (kg m^2), including the rotary
-        inertia of the beam and of point masses.
+        inertia of the beam, of line masses and of point masses.
     """
 
     mass: float
@@ -33,7 +33,8 @@ def mass_properties(model: StickModel) -> MassProperties:
 
     The element shape functions reproduce rigid translation and rotation exactly, so
     ``r^T M r`` with the rigid-body vectors gives the exact integrals
-    ``int rhoA``, ``int rhoA x`` and ``int (rhoA x^2 + rhoI)`` plus the lumped terms.
+    ``int rhoA``, ``int rhoA x`` and ``int (rhoA x^2 + rhoI)`` plus the lumped terms
+    (``rhoA``, ``rhoI`` per element, line masses included).
     """
     asm = assemble_model(model)
     t, rot = asm.rigid_body[:, 0], asm.rigid_body[:, 1]

@@ -32,7 +32,8 @@ above the free surface; that is a property of the analog, not an error.
 
 In the stick model of :mod:`beams.conventions` (station ``x`` from the nose, positive
 aft, tank bottom at ``x_b`` aft of its liquid) the slosh masses go at ``x_b - H_n`` and
-the fixed mass, a point mass with rotary inertia ``I_0``, at ``x_b - H_0``; the
+the fixed mass, a point mass with rotary inertia ``I_0``, at ``x_b - H_0`` (or spread
+along the tank as line masses of the same mass, CG and inertia: :mod:`beams.liquid`); the
 ``a_x m psi zeta`` coupling of the stick model's slosh spring-mass is the weight moment
 above.
 """

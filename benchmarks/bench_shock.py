@@ -1,4 +1,5 @@
-"""Benchmark: shock response spectrum of 10^6 samples at 200 frequencies.
+"""Benchmark: shock response spectrum of 10^4, 10^5 and 10^6 samples at 200 frequencies,
+and the band-limited reading of a coarse record.
 
 Ours (:func:`loads.response.shock_spectra.srs`: one ramp-invariant ``lfilter`` per
 frequency plus the closed-form true peak between samples and after the record) side by
@@ -14,7 +15,9 @@ side, in one run, with
 Accuracy is measured on the 1 g, 11 ms half-sine at 10 kHz (Q = 10, 1 Hz to 2 kHz)
 against the independent closed form of the sampled pulse (sum of ramp responses,
 :func:`validation.cases.shock_spectra.ramp_reference`). Best of 5 after a warm-up, in
-interleaved rounds. The script prints; it never asserts.
+interleaved rounds. The band-limited case: a 1 kHz record read with
+``band_limited=True`` (resampled by 4 with ``resample_poly``, then filtered exactly) beside
+pyyeti's defaults (which upsample too). The script prints; it never asserts.
 
 Single-threaded BLAS (``OPENBLAS_NUM_THREADS=1``, set here before numpy loads unless
 already set): every timed code is single-threaded, and on this shared 2-core machine
@@ -32,6 +35,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import time  # noqa: E402
+import warnings  # noqa: E402
 
 import numpy as np  # noqa: E402
 from scipy import signal as sps  # noqa: E402
@@ -41,12 +45,17 @@ from loads.response import shock_spectra as shock  # noqa: E402
 N_SAMPLES, N_FREQ, RATE, Q = 1_000_000, 200, 10_000.0, 10.0
 
 
-def record(seed: int = 1) -> np.ndarray:
-    """Band-limited (2 kHz) Gaussian noise under a slow envelope, zero at the start."""
+SIZES = (10_000, 100_000, N_SAMPLES)
+
+
+def record(seed: int = 1, n: int = N_SAMPLES, rate: float = RATE,
+           band: float = 2000.0) -> np.ndarray:
+    """Band-limited (``band`` Hz) Gaussian noise under a slow envelope, zero at the
+    start."""
     rng = np.random.default_rng(seed)
-    b, a = sps.butter(4, 2000.0 / (RATE / 2))
-    x = sps.lfilter(b, a, rng.standard_normal(N_SAMPLES))
-    t = np.arange(N_SAMPLES) / RATE
+    b, a = sps.butter(4, band / (rate / 2))
+    x = sps.lfilter(b, a, rng.standard_normal(n))
+    t = np.arange(n) / rate
     return x * np.sin(np.pi * t / t[-1]) ** 2
 
 
@@ -96,7 +105,10 @@ def accuracy() -> dict[str, float]:
     a = half_sine_samples(RATE)
     freq = np.geomspace(1.0, 2000.0, 40)
     ref = np.array([ramp_reference(a, RATE, f, 1 / (2 * Q)).maximax for f in freq])
-    out = {"ours": float(np.max(np.abs(shock.srs(a, RATE, freq, Q).maximax / ref - 1)))}
+    with warnings.catch_warnings():  # 5 per cycle at 2 kHz: the sampled pulse is the reference
+        warnings.simplefilter("ignore", shock.UndersampledWarning)
+        ours = shock.srs(a, RATE, freq, Q).maximax
+    out = {"ours": float(np.max(np.abs(ours / ref - 1)))}
     out["plain loop (no residual)"] = float(np.max(np.abs(plain_loop(a, freq) / ref - 1)))
     try:
         from pyyeti import srs as ysrs
@@ -109,29 +121,47 @@ def accuracy() -> dict[str, float]:
     return out
 
 
-def main() -> None:
-    x = record()
-    freq = np.geomspace(1.0, 1000.0, N_FREQ)
-    print(f"SRS of {N_SAMPLES:,} samples at {RATE:g} Hz, {N_FREQ} frequencies "
-          f"{freq[0]:g}-{freq[-1]:g} Hz, Q = {Q:g}, 5 interleaved rounds")
-    fns = {"ours": lambda: shock.srs(x, RATE, freq, Q).maximax,
-           "plain lfilter loop": lambda: plain_loop(x, freq)}
+def peers(x: np.ndarray, freq: np.ndarray, rate: float = RATE,
+          band_limited: bool = False) -> dict:
+    """The timed calls on one record: ours, the plain loop (not for band-limited), pyyeti."""
+    fns = {"ours": lambda: shock.srs(x, rate, freq, Q, band_limited=band_limited).maximax}
+    if not band_limited:
+        fns["plain lfilter loop"] = lambda: plain_loop(x, freq)
     try:
         from pyyeti import srs as ysrs
     except ImportError:
-        print("  pyyeti not installed: peer skipped")
-    else:
-        fns["pyyeti srs (defaults)"] = lambda: ysrs.srs(x, RATE, freq, Q, time="total",
-                                                       parallel="no")
-    res = interleaved(fns)
+        return fns
+    fns["pyyeti srs (defaults)"] = lambda: ysrs.srs(x, rate, freq, Q, time="total",
+                                                   parallel="no")
+    return fns
+
+
+def print_rows(title: str, res: dict) -> None:
+    print(title)
     ours = res["ours"][3]
-    print(f"  {'':24s} {'wall (s)':>9} {'CPU (s)':>8} {'ours/this CPU (median)':>23} "
-          f"{'max rel. diff to ours':>22}")
     for name, (t, c, ratio, out) in res.items():
         diff = "" if name == "ours" else f"{np.max(np.abs(out / ours - 1)):.2e}"
-        print(f"  {name:24s} {t:9.2f} {c:8.2f} {ratio:23.2f} {diff:>22}")
+        print(f"  {name:24s} {t:9.3f} {c:8.3f} {ratio:23.2f} {diff:>22}")
+
+
+def main() -> None:
+    freq = np.geomspace(1.0, 1000.0, N_FREQ)
+    print(f"SRS at {RATE:g} Hz, {N_FREQ} frequencies {freq[0]:g}-{freq[-1]:g} Hz, "
+          f"Q = {Q:g}, 5 interleaved rounds (3 at 10^6 samples)")
+    print(f"  {'':24s} {'wall (s)':>9} {'CPU (s)':>8} {'ours/this CPU (median)':>23} "
+          f"{'max rel. diff to ours':>22}")
+    for n in SIZES:
+        x = record(n=n)
+        print_rows(f" {n:,} samples", interleaved(peers(x, freq),
+                                                   rounds=3 if n >= N_SAMPLES else 5))
     print("  (the plain loop takes sample peaks only and has no residual; pyyeti upsamples "
           "where a frequency has < 12 points per cycle)")
+    # Band-limited: 175 Hz content at 1 kHz (5.7 samples per cycle at the top frequency).
+    coarse, f_bl = 1000.0, np.geomspace(1.0, 175.0, N_FREQ)
+    for n in (10_000, 100_000):
+        x = record(n=n, rate=coarse, band=175.0)
+        print_rows(f" band-limited, {n:,} samples at {coarse:g} Hz, 1-175 Hz",
+                   interleaved(peers(x, f_bl, coarse, band_limited=True)))
     print("Accuracy, 1 g 11 ms half-sine at 10 kHz, Q = 10, 1 Hz-2 kHz, max rel. error of "
           "maximax vs the closed form of the sampled pulse:")
     for name, err in accuracy().items():

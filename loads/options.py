@@ -256,24 +256,40 @@ class ThrustOptions(Options):
     post_release: float | None = option(None, "time simulated after release or lift-off "
                                         "(default 10 periods of the first free-free "
                                         "axial mode)", unit="time", check="positive")
-    dt: float | None = option(None, "output interval (default 1/20 of the highest mode's "
-                              "period)", unit="time", check="positive", main=True)
+    dt: float | None = option(None, "output interval (default 1/8 of the highest mode's "
+                              "period with method 'peaks', 1/20 with 'sampled')",
+                              unit="time", check="positive", main=True)
+    method: Literal["peaks", "sampled"] = option(
+        "peaks", "peaks: exact propagation on the coarse output grid and the exact peak "
+        "of each spring load between samples; sampled: the fine-step propagation with "
+        "the maxima read on the samples (the method before issue 13)")
 
 
 @dataclass(frozen=True)
 class ShockOptions(Options):
     """``shock``: ground-shock bounds on the launcher (seed 001 sec. 5.4). The record is a
-    half-sine ground acceleration; ``sample_rate`` None: 20 samples per period of the
-    highest mode kept, and at least 20 per pulse duration."""
+    single ground-acceleration pulse of ``shape`` (the MIL-STD-810 Method 516 shapes);
+    ``sample_rate`` None: 10 samples per cycle at 3 times the highest mode kept (the top
+    of the spectra) and at least 20 per pulse, a whole number in the pulse."""
 
     analysis: typing.ClassVar[str] = "shock"
+    #: Pulse shapes, named as test specifications name them (MIL-STD-810H Method 516).
+    PulseShape = Literal["half-sine", "haversine", "terminal-peak-sawtooth",
+                         "initial-peak-sawtooth", "triangle", "square"]
 
-    peak_g: float = option(0.5, "peak ground acceleration of the half-sine, in g",
+    shape: PulseShape = option("half-sine", "shape of the ground-acceleration pulse",
+                               main=True)
+    peak_g: float = option(0.5, "peak ground acceleration of the pulse, in g",
                            check="positive", main=True)
     duration: float = option(0.05, "pulse duration", unit="time", check="positive",
                              main=True)
-    sample_rate: float | None = option(None, "samples per second of the record",
-                                       unit="frequency", check="positive")
+    sample_rate: float | None = option(None, "samples per second of the record (default "
+                                       "from the modes kept and the pulse)",
+                                       unit="frequency", check="positive", main=True)
+    band_limited: bool = option(False, "read the record as band-limited: resample it "
+                                "finer (polyphase FIR, as pyyeti's srs does) before the "
+                                "spectra; for smooth pulses only (the jumps of a square "
+                                "or sawtooth pulse would ring)")
     zeta: float = option(0.02, "modal damping ratio of every mode", check="ratio")
     n_modes: int = option(12, "launcher modes kept", flags=("-n", "--n-modes"),
                           check="count")
@@ -285,7 +301,10 @@ class FlightOptions(Options):
     vehicle's ``[[flight_condition]]`` (default: the first), with its time, velocity or
     density overridden where given. Defaults left None: a 30 ft/s gust amplitude in the
     vehicle's units, the gust length that makes the gust last one period of the first
-    bending mode, MIL-F-8785C Dryden turbulence of 3 m/s and 1750 ft."""
+    bending mode, the gust response's step and duration from the model's poles
+    (:func:`loads.flight.response.gust_grid`), MIL-F-8785C Dryden turbulence of 3 m/s
+    and 1750 ft. Closed loop for a burning gimballed stage with [control], open loop
+    otherwise (:func:`loads.flight.model.flight_model`)."""
 
     analysis: typing.ClassVar[str] = "flight"
 
@@ -306,13 +325,14 @@ class FlightOptions(Options):
                                        "distance (default: lasts one first-bending "
                                        "period)", unit="length", check="positive",
                                        main=True)
-    gust_duration: float = option(4.0, "length of the gust time response (covers the "
-                                  "rigid-body loop's first overshoot for loop "
-                                  "frequencies above ~1 rad/s)", unit="time",
-                                  check="positive")
-    gust_dt: float | None = option(None, "output step of the gust response (default 1/80 "
-                                   "of the first bending period)", unit="time",
-                                   check="positive")
+    gust_duration: float | None = option(None, "length of the gust time response "
+                                         "(default: the gust time plus one period of "
+                                         "the slowest oscillatory pole, the attitude "
+                                         "loop or the weathercock)", unit="time",
+                                         check="positive", main=True)
+    gust_dt: float | None = option(None, "output step of the gust response (default 1/20 "
+                                   "of the shorter of the shortest period kept and the "
+                                   "gust time)", unit="time", check="positive", main=True)
     bending_zeta: float = option(0.005, "damping ratio of the bending modes in flight",
                                  check="ratio")
     slosh_zeta: float = option(0.01, "damping ratio of the slosh modes in flight",

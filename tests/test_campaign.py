@@ -69,17 +69,17 @@ def test_second_run_reuses_everything(tmp_path):
 
 def test_failing_case_is_recorded_and_the_others_finish(tmp_path):
     cases = (make_case("good", "modes", config="launcher", n_modes=2),
-             make_case("no stage burning", "modes", config="flight", time=500.0, n_modes=2),
+             make_case("off the launcher", "modes", config="launcher", time=10.0, n_modes=2),
              make_case("also good", "modes", config="flight", n_modes=2))
     res = run_campaign(Campaign("bad", cases), tmp_path, progress=False)
-    assert res.failed == ("no stage burning",)
+    assert res.failed == ("off the launcher",)
     bad = res.records[1]
-    assert bad.status == "error" and "time = 500.0" in bad.error
+    assert bad.status == "error" and "time = 10.0" in bad.error
     assert [r.status for r in res.records] == ["ok", "error", "ok"]
     # the failure is stored: a rerun does not redo it unless asked
     assert run_campaign(Campaign("bad", cases), tmp_path, progress=False).computed == ()
     retry = run_campaign(Campaign("bad", cases), tmp_path, progress=False, retry_failed=True)
-    assert retry.computed == ("no stage burning",)
+    assert retry.computed == ("off the launcher",)
 
 
 @pytest.mark.parametrize("damage", ["truncate", "garbage", "edit", "empty"])
@@ -249,7 +249,7 @@ def test_campaign_declared_in_the_vehicle_file(tmp_path):
                          + '\n[campaign]\nname = "own vehicle"\n\n[[case]]\nname = "pad modes"\n'
                          'analysis = "modes"\nconfig = "launcher"\nn_modes = 6\n')
     c = load_campaign(vfile)
-    assert c.vehicle.launcher.rotational == 8.0e9 and c.vehicle.source.path == vfile
+    assert c.vehicle.launcher.supports[0].rotational == 8.0e9 and c.vehicle.source.path == vfile
     own = run_campaign(c, tmp_path / "s", progress=False).records[0]
     ref = run_campaign(Campaign("default", (make_case("pad modes", "modes", config="launcher",
                                                       n_modes=6),)), tmp_path / "d",

@@ -49,8 +49,8 @@ def test_vtu_reads_back_with_meshio(tmp_path):
 
 
 def test_bad_option_is_a_clear_error(tmp_path, capsys):
-    assert main(["modes", "--time", "146", "--out", str(tmp_path)]) == 2
-    assert "time = 146.0" in capsys.readouterr().err
+    assert main(["modes", "--config", "launcher", "--time", "10", "--out", str(tmp_path)]) == 2
+    assert "time = 10.0" in capsys.readouterr().err
 
 
 def test_console_script_entry_point_runs(tmp_path):

@@ -1,5 +1,6 @@
 """In-flight coupled model (loads.flight*): closed forms, independent integration, mode
-acceleration against mode displacement, rms by Lyapunov, bad input, CLI."""
+acceleration against mode displacement, rms by Lyapunov, bad input, CLI; the open-loop
+model (fin-stabilized, uncontrolled, coasting) against a hand-derived short period."""
 
 import json
 from dataclasses import replace
@@ -10,7 +11,8 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import solve_continuous_lyapunov
 
 from beams import StickModel
-from fem.errors import InputError
+from fem.errors import InputError, ModelError
+from loads.analyses.flight import flight_analysis
 from loads.environment.gusts import discrete_gust
 from loads.environment.spectra import GustSpectrum
 from loads.flight.actuator import RateDamping
@@ -346,3 +348,264 @@ def test_negative_hydraulic_damping_gives_a_limit_cycle_near_first_bending(vehic
     assert lc.rate_amplitude > lc.describing_band[1]
     with pytest.raises(InputError, match="damping"):
         limit_cycle(m, RateDamping(1e4, rate=0.01, recovery=0.2), ag, t)
+
+
+# --- open loop: fin-stabilized, uncontrolled, coasting (issue 13) --------------------
+
+#: Between the default vehicle's stage-1 burnout (145 s) and stage-2 ignition (147 s).
+COAST = replace(COND, time=146.0, name="coast")
+
+
+def fin_stabilized(vehicle):
+    """The default vehicle without autopilot and with fixed nozzles: no fins, so the
+    slender-body lift sits on the nose only and it is statically unstable."""
+    return replace(vehicle, control=None,
+                   stages=tuple(replace(s, nozzle="fixed") for s in vehicle.stages))
+
+
+def flared(vehicle, diameter=6.0):
+    """:func:`fin_stabilized` with the last bay (27-30 m) flared to ``diameter``: the
+    slender-body lift of the flare stands for fins and puts the centre of pressure aft of
+    the CG. (A nose mass would need about 9 times the vehicle's mass to bring the CG at
+    17.6 m forward of the nose's centre of pressure at 2.2 m.)"""
+    v = fin_stabilized(vehicle)
+    d = np.array(v.table.diameter)
+    d[-1] = diameter
+    return replace(v, table=replace(v.table, diameter=d))
+
+
+def stiffened(model, factor=1e4):
+    """The stick model with ``EI``, ``KAG`` and the joints ``factor`` times stiffer and
+    the slosh springs ``factor**1.5`` stiffer: every elastic mode above 3000 rad/s."""
+    return replace(model, EI=model.EI * factor, KAG=model.KAG * factor,
+                   joints=tuple(replace(j, stiffness=j.stiffness * factor)
+                                for j in model.joints),
+                   slosh=tuple(replace(s, stiffness=s.stiffness * factor**1.5)
+                               for s in model.slosh))
+
+
+def hand_rigid_roots(model, thrust, cond):
+    r"""Rigid short period with aerodynamics and thrust, derived by hand.
+
+    Translation ``y`` of the CG and pitch ``theta`` about it, the normal force
+    ``N_alpha alpha_T`` at the centre of pressure, ``alpha_T = -theta - y'/V``, the
+    thrust ``T`` along the body axis (its lateral component ``-T theta``; through the CG,
+    no moment):
+
+        M y''     = N alpha_T - T theta
+        I theta'' = N (x_cp - x_cg) alpha_T
+
+    With ``v = y'``, ``mu = N (x_cg - x_cp) / I``, ``a = N / (M V)``, ``b = T / (M V)``:
+    ``det [[M s + N/V, N + T], [N (x_cp - x_cg) / V, I s^2 + N (x_cp - x_cg)]] = 0``
+    gives ``s^3 + a s^2 - mu s + mu b = 0``.
+
+    ``N`` and ``x_cp`` from the outer mould line by hand: the running load
+    ``2 q dS/dx`` is constant between the profile's breaks (nose tip, bay mid-stations;
+    :mod:`loads.environment.aerodynamics`), so ``N = 2 q S_end`` (telescoping) and ``x_cp
+    = sum_k dS_k (x_k + x_k+1) / 2 / S_end``; ``M``, ``I``, ``x_cg`` of the stick model.
+    """
+    p = model.mass_properties()
+    st = np.asarray(model.stations, float)
+    xs = np.concatenate([[st[0]], 0.5 * (st[:-1] + st[1:])])
+    S = np.pi * np.concatenate([[0.0], model.diameter]) ** 2 / 4
+    N = 2 * cond.dynamic_pressure * S[-1]
+    x_cp = float(np.sum(np.diff(S) * 0.5 * (xs[:-1] + xs[1:])) / S[-1])
+    mu = N * (p.cg - x_cp) / p.pitch_inertia
+    MV = p.mass * cond.velocity
+    return np.roots([1.0, N / MV, -mu, mu * thrust / MV]), mu, x_cp
+
+
+@pytest.mark.parametrize("make", [fin_stabilized, flared])
+def test_open_loop_rigid_poles_match_the_hand_derived_short_period(vehicle, make):
+    v = make(vehicle)
+    cfg = v.configuration("flight", COND.time)
+    T = v.phase(COND.time).thrust
+    m = build(stiffened(cfg.model), T, cfg.thrust_station, COND, None, n_modes=4)
+    assert m.loop == "open" and m.omega.min() > 3000
+    want, mu, x_cp = hand_rigid_roots(cfg.model, T, COND)
+    # the model's aero sums are the same closed forms: round-off
+    np.testing.assert_allclose([m.mu_alpha, m.center_of_pressure], [mu, x_cp], rtol=1e-12)
+    got = np.linalg.eigvals(m.A)
+    # What is left of the coupling to the stiffened modes is of order (|s| / omega_1)^2
+    # = 6e-8 times the coupling ratios (seen: 6e-7 relative); 1e-5 relative leaves
+    # margin. The unstiffened slosh modes alone move the weathercock pair by 3e-2, and a
+    # mis-signed thrust term moves the drift root by 100 %.
+    for s in want:
+        assert np.min(np.abs(got - s)) <= 1e-5 * abs(s), s
+
+
+def test_static_stability_sign_and_margin(vehicle):
+    # 4 slosh and 2 bending modes
+    bare = flight_model(fin_stabilized(vehicle), n_modes=6)
+    fins = flight_model(flared(vehicle), n_modes=6)
+    assert bare.loop == fins.loop == "open" and "fixed nozzle" in bare.note
+    # centre of pressure forward of the CG (nose lift only): mu_alpha > 0, unstable
+    assert bare.center_of_pressure < bare.cg and bare.mu_alpha > 0
+    assert bare.static_margin < 0
+    # the flare moves it aft of the CG: statically stable, mu_alpha < 0
+    assert fins.center_of_pressure > fins.cg and fins.mu_alpha < 0
+    assert fins.static_margin > 0
+    # calibers of the largest bay: 3 m without the flare, 6 m with it (exact)
+    np.testing.assert_allclose([bare.static_margin, fins.static_margin],
+                               [(bare.center_of_pressure - bare.cg) / 3.0,
+                                (fins.center_of_pressure - fins.cg) / 6.0], rtol=1e-15)
+    a, b = stability(bare), stability(fins)
+    assert not a.stable and a.airframe is not None and not a.airframe.statically_stable
+    assert a.airframe.weathercock_rad_s is None
+    # the divergence is the cubic's positive root near sqrt(mu_alpha); the slosh
+    # coupling moves it by about 0.2 % here: 1 % (the bare rigid body alone is exact)
+    div = max(rigid_cubic(bare).real)
+    np.testing.assert_allclose(a.airframe.divergence_rate, div, rtol=1e-2)
+    assert b.stable and b.airframe is not None and b.airframe.statically_stable
+    # the weathercock pair: w^2 ~ -mu_alpha (to O(((N + T)/(M V))^2 / |mu|) = 0.6 %)
+    # and slosh coupling (4 % on the pole): 10 %
+    assert abs(b.airframe.weathercock_rad_s / np.sqrt(-fins.mu_alpha) - 1) < 0.1
+    assert 0 < b.airframe.weathercock_damping < 0.2
+    # the drift root near T / (M V), not counted as an instability
+    assert b.airframe.drift.real > 0
+    np.testing.assert_allclose(b.airframe.drift.real, fins.drift_rate, rtol=0.05)
+    # each bending mode keeps a positive damping with the aero coupling
+    bend = [r for r in b.airframe.modes if r.kind == "bending"]
+    assert bend and all(r.damping > 0 and not r.unstable for r in bend)
+    assert "static margin" in b.text() and json.dumps(b.as_json())
+
+
+def test_coasting_model_has_no_slosh_and_no_thrust_terms(vehicle):
+    for v in (vehicle, flared(vehicle)):
+        m = flight_model(v, COAST, n_modes=6)
+        assert m.loop == "open" and m.thrust == 0.0 and m.axial_acceleration == 0.0
+        assert "slosh" not in m.kind       # the liquid is frozen
+        assert m.engine is None and m.B.shape[1] == 1
+        # stiffness = modal + aerodynamic only: diag(0, 0, omega^2) - aero (x) e_z with
+        # e_z = [0, -1, a_n] (alpha_T = -theta + a_n q): exactly, no thrust term left
+        N = m.n_modes
+        e_z = np.concatenate([[0.0, -1.0], m.a_n])
+        K = np.zeros((N + 2, N + 2))
+        K[2:, 2:] = np.diag(m.omega**2)
+        np.testing.assert_array_equal(m.stiffness, K - np.outer(m.gust_input, e_z))
+    assert "coasting" in flight_model(vehicle, COAST, n_modes=2).note
+    # the flared vehicle coasts stably: its gust response runs (no engine: delta 0)
+    r = flight_analysis(flared(vehicle), condition=None, time=COAST.time, n_modes=6)
+    assert r.gust is not None and r.stability.stable
+    assert np.all(r.gust.delta == 0) and np.abs(r.gust.moment).max() > 0
+
+
+def test_closed_loop_is_the_open_loop_plant_plus_the_engine(vehicle, fm):
+    # one assembly: the nozzle-locked airframe is the closed loop's leading block (on
+    # the same mesh: the closed loop adds nodes at the engine CG and the gyro)
+    locked = flight_model(replace(vehicle, control=None), n_modes=5,
+                          stations=(fm.engine_x, CONTROL.gyro_station))
+    assert locked.loop == "open" and "nozzle locked" in locked.note
+    assert fm.loop == "closed"
+    for a, b in ((fm.mass_matrix, locked.mass_matrix), (fm.stiffness, locked.stiffness),
+                 (fm.damping, locked.damping)):
+        np.testing.assert_array_equal(a[:-1, :-1], b)
+
+
+def independent_open_rhs(m):
+    """The open-loop equations written again from the model's documented parameters
+    (module docstring of loads.flight.model, without the engine): f(t, x, alpha_g)."""
+    N = m.n_modes
+    V, T = m.condition.velocity, m.thrust
+
+    def f(t, x, alpha_g):
+        z, zd = x[:N + 2], x[N + 2:]
+        th, q, v = z[1], z[2:], zd[0]
+        aT = alpha_g(t) - th - v / V + m.a_n @ q
+        Fg = -T * (m.psi_g @ q)
+        zdd = np.concatenate([
+            [(m.normal_force * aT + Fg - T * th) / m.mass,
+             (m.aero_moment * aT + (m.gimbal - m.cg) * Fg + T * (m.phi_g @ q)) / m.inertia],
+            m.aero_force * aT + m.phi_g * Fg - 2 * m.zeta * m.omega * zd[2:]
+            - m.omega**2 * q])
+        return np.concatenate([zd, zdd])
+
+    return f, N + 2
+
+
+def test_open_loop_gust_response_matches_direct_integration(vehicle):
+    m = flight_model(flared(vehicle), n_modes=5)
+    r = gust_response(m, "triangular", amplitude=9.0, length=120.0, duration=1.5, dt=0.002)
+    assert np.all(r.delta_c == 0)
+    f, nz = independent_open_rhs(m)
+
+    def ag(tt):
+        return np.interp(tt, r.t, r.alpha_g)
+
+    # DOP853 at rtol 1e-10: its error is far below the 1e-6 compared
+    sol = solve_ivp(lambda tt, x: f(tt, x, ag), (0, 1.5), np.zeros(2 * nz), method="DOP853",
+                    t_eval=r.t, rtol=1e-10, atol=1e-14, max_step=0.5 * 120.0 / 350.0 / 4)
+    assert sol.success
+    for name, got, k in (("theta", r.theta, 1), ("q1", r.q[0], 2), ("q5", r.q[4], 6)):
+        ref = sol.y[k]
+        # both exact to ~1e-9 of the peak: 1e-6 is round-off with margin
+        np.testing.assert_allclose(got, ref, atol=1e-6 * np.abs(ref).max(), err_msg=name)
+
+
+def test_open_loop_turbulence_matches_an_independent_quadrature(vehicle):
+    import control as ct
+
+    m = flight_model(flared(vehicle), n_modes=5)
+    spec = GustSpectrum("dryden", sigma=3.0, scale_length=533.4)
+    rr = random_gust_loads(m, spec, cutoff=np.inf)
+    assert rr.rms_delta == 0.0
+    # the drift pole (Re s > 0) rules out a Lyapunov solution: a plain trapezoid over
+    # 2e5 log-spaced points from 1e-4 to 1e4 rad/s instead. It resolves the lightest
+    # resonance (half-power width 2 zeta w, 0.02 w for slosh) with 230 points per width;
+    # the tails beyond the range hold < 1e-4 of the variance: 1e-3 relative.
+    w = np.logspace(-4, 4, 200_001)
+    sys = m.plant()
+    i = list(sys.output_labels).index("alpha_T")
+    H = np.asarray(ct.frequency_response(sys[i, 0], w).complex).ravel()
+    psd = spec.angle_of_attack(m.condition.velocity)
+    var = np.trapezoid(np.abs(H) ** 2 * psd(w), w) if hasattr(np, "trapezoid") else \
+        np.trapz(np.abs(H) ** 2 * psd(w), w)
+    np.testing.assert_allclose(rr.rms_alpha_T, np.sqrt(var), rtol=1e-3)
+
+
+def test_unstable_open_loop_gets_its_table_and_no_gust(vehicle, tmp_path):
+    from loads.report.flight import flight_output
+
+    bare = fin_stabilized(vehicle)
+    m = flight_model(bare, n_modes=4)
+    with pytest.raises(ModelError, match="unstable"):
+        gust_response(m, *GUST)
+    res = flight_analysis(bare, n_modes=4)
+    assert res.gust is None and res.random is None and "unstable" in res.skipped
+    out = flight_output(res, tmp_path)
+    assert out.data["loop"] == "open" and out.data["airframe"]["statically_stable"] is False
+    assert out.summary[0].startswith("open loop: fixed nozzle")
+    assert (tmp_path / "flight_airframe.csv").stat().st_size > 0
+    assert not (tmp_path / "flight_loop.png").exists()
+    ok = flight_output(flight_analysis(flared(vehicle), n_modes=4), tmp_path / "fins")
+    assert ok.data["stable"] is True and ok.data["gust_peaks"]
+    assert (tmp_path / "fins" / "flight_gust.png").stat().st_size > 0
+
+
+def test_gust_grid_defaults_from_the_model_and_errors_name_the_flags(fm):
+    from loads.flight.response import STEPS_PER_PERIOD, gust_grid
+
+    t_g = 60.0 / COND.velocity
+    t = gust_grid(fm, t_g)
+    dt = min(2 * np.pi / fm.omega.max(), t_g) / STEPS_PER_PERIOD
+    np.testing.assert_allclose(t[1] - t[0], dt, rtol=1e-12)
+    p = np.asarray(fm.closed_loop().poles())
+    slow = 2 * np.pi / p.imag[p.imag > 0].min()   # the attitude loop, 1.7 rad/s
+    # the last sample is within half a step of t_g + one slowest period
+    assert abs(t[-1] - (t_g + slow)) <= 0.5 * dt
+    with pytest.raises(InputError, match="--gust-duration on flight"):
+        gust_grid(fm, t_g, duration=0.01, dt=0.002)
+    with pytest.raises(InputError, match="--flight-gust-dt on the report"):
+        gust_grid(fm, t_g, duration=1.0, dt=-1.0)
+
+
+def test_closed_loop_needs_thrust_and_the_limit_cycle_an_engine(vehicle):
+    from loads.flight.response import limit_cycle
+
+    cfg = vehicle.configuration("flight", COND.time)
+    with pytest.raises(InputError, match="thrust"):
+        build(cfg.model, 0.0, cfg.thrust_station, COND, CONTROL, n_modes=1)
+    m = flight_model(flared(vehicle), n_modes=2)
+    t = np.arange(0.0, 0.1, 0.002)
+    with pytest.raises(InputError, match="open loop"):
+        limit_cycle(m, RateDamping(1.0, rate=0.1), np.zeros_like(t), t)

@@ -10,6 +10,7 @@ BLAS), and the differences seen are below 4e-12 of the column scale.
 """
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +41,9 @@ def same(new, old, what):
 
 @pytest.fixture(scope="module")
 def vehicle():
-    return default_vehicle()
+    # the baseline's liquid model: each tank's fixed liquid one point mass (the default
+    # is now the distributed liquid of seed 001 sec. 2.2, validated on its own)
+    return replace(default_vehicle(), liquid="lumped")
 
 
 @pytest.mark.parametrize("key", list(BASE["modes"]))

@@ -1,5 +1,9 @@
 """Shock response spectra: filter coefficients, closed-form pulses, an independent
-closed-form reference of the sampled pulse, solve_ivp, pyyeti, bad input."""
+closed-form reference of the sampled pulse, solve_ivp, pyyeti, bad input; the pulse
+shapes of the ground-shock records; the under-sampling warning and the band-limited
+reading against the closed-form response to a sum of sines."""
+
+import warnings
 
 import numpy as np
 import pytest
@@ -7,10 +11,18 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
 from fem.errors import InputError
+from loads.environment import ground_shock as gs
 from loads.response import shock_spectra as shock
 from validation.cases.shock_spectra import half_sine_samples, ramp_reference
 
 RATE = 10_000.0
+G = 9.80665
+
+# Most records here are piecewise linear by construction (ramps, steps, interpolated
+# noise) or sampled pulses taken as the reference themselves, which the spectra read
+# exactly at any samples per cycle: the under-sampling warning is tested on its own.
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::loads.response.shock_spectra.UndersampledWarning")
 
 
 def smallwood(f, rate, zeta, kind):
@@ -317,3 +329,246 @@ def test_non_uniform_time_steps_rejected():
 def test_sample_rate_given_as_text_is_refused():
     with pytest.raises(InputError, match="sample_rate = '2000': must be a number, not str"):
         shock.srs(np.zeros(10), "2000", [10.0])
+
+
+# --- pulse shapes --------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("shape, first, middle, last", [
+    ("half-sine", 0.0, 1.0, 0.0), ("haversine", 0.0, 1.0, 0.0),
+    ("terminal-peak-sawtooth", 0.0, 0.5, 1.0), ("initial-peak-sawtooth", 1.0, 0.5, 0.0),
+    ("triangle", 0.0, 1.0, 0.0), ("square", 1.0, 1.0, 1.0)])
+def test_pulse_shapes(shape, first, middle, last):
+    # 0.8 g, 10 ms at 2 kHz: 20 steps, the middle sample at t = T/2; values in g.
+    rec = gs.pulse(shape, 0.8, 0.01, 2000.0, G)
+    a = rec.acceleration / (0.8 * G)
+    assert a.size == 21 and rec.family == shape and rec.duration == pytest.approx(0.01)
+    np.testing.assert_allclose([a[0], a[10], a[-1]], [first, middle, last], atol=1e-15)
+    assert a.max() == pytest.approx(1.0, rel=1e-15)  # the peak lies on a sample
+    u = np.arange(21) / 20
+    if shape == "haversine":  # the same as sin^2 written as (1 - cos) / 2
+        np.testing.assert_allclose(a, (1 - np.cos(2 * np.pi * u)) / 2, atol=1e-15)
+    if shape == "triangle":
+        np.testing.assert_allclose(a, np.minimum(2 * u, 2 - 2 * u), atol=1e-15)
+
+
+def test_square_pulse_undamped_closed_form():
+    # Rectangular pulse A over T (steps at both ends, which the samples carry exactly):
+    # undamped absolute acceleration A (1 - cos w t) in the pulse, so the primary peak
+    # is 2 A once w T >= pi, else A (1 - cos w T); after it the free vibration has
+    # amplitude 2 A |sin(w T / 2)|. Exact on both sides: round-off only.
+    T, A = 0.01, 0.8 * G
+    rec = gs.pulse("square", 0.8, T, RATE, G)
+    f = np.geomspace(5.0, 3000.0, 25)
+    s = shock.srs(rec.acceleration, RATE, f, zeta=0.0)
+    wT = 2 * np.pi * f * T
+    primary = np.where(wT >= np.pi, 2 * A, A * (1 - np.cos(wT)))
+    np.testing.assert_allclose(s.primary_positive, primary, rtol=1e-9)
+    assert np.all(s.primary_negative <= 1e-9 * A)
+    np.testing.assert_allclose(s.residual, 2 * A * np.abs(np.sin(wT / 2)), rtol=1e-8,
+                               atol=1e-9 * A)
+
+
+@pytest.mark.parametrize("shape", ["initial-peak-sawtooth", "triangle"])
+def test_piecewise_linear_pulses_are_exact(shape):
+    # The samples of these shapes are the pulse: the spectrum equals the independent
+    # closed form of the sampled record (sum of step and ramp responses) to round-off.
+    rec = gs.pulse(shape, 1.0, 0.01, RATE, 1.0)
+    f = np.array([20.0, 150.0, 900.0])
+    s = shock.srs(rec.acceleration, RATE, f, Q=10.0)
+    for i, fi in enumerate(f):
+        ref = ramp_reference(rec.acceleration, RATE, fi, 0.05)
+        np.testing.assert_allclose(
+            [s.primary_positive[i], s.primary_negative[i], s.residual_positive[i],
+             s.residual_negative[i]], ref.parts(), rtol=0, atol=1e-9 * ref.maximax)
+
+
+def sine_sum_response(amp, omega, phase, f, zeta, t):
+    """Closed-form relative displacement, velocity and absolute acceleration of the
+    oscillator ``q'' + 2 zeta w q' + w^2 q = -a`` at rest at ``t = 0`` under
+    ``a = sum amp_k sin(omega_k t + phase_k)`` (any real ``omega_k``, 0 included).
+
+    Each term's steady state is ``Im(C_k e^{i omega_k t})`` with
+    ``C_k = -amp_k e^{i phase_k} / (w^2 - omega_k^2 + 2 i zeta w omega_k)`` (substitute:
+    the operator multiplies ``e^{i omega t}`` by that denominator). The free part
+    ``e^{-zeta w t} (P cos w_d t + R sin w_d t)`` cancels the steady state's
+    displacement and velocity at 0: ``P = -sum Im C_k``,
+    ``R = (zeta w P - sum omega_k Re C_k) / w_d``.
+    """
+    w = 2 * np.pi * f
+    sigma, wd = zeta * w, w * np.sqrt(1 - zeta**2)
+    C = -amp * np.exp(1j * phase) / (w**2 - omega**2 + 2j * zeta * w * omega)
+    e = np.exp(1j * np.outer(t, omega))
+    q, qd = (e * C).imag.sum(axis=1), (e * (1j * omega * C)).imag.sum(axis=1)
+    P = -C.imag.sum()
+    R = (sigma * P - (omega * C).real.sum()) / wd
+    decay, co, si = np.exp(-sigma * t), np.cos(wd * t), np.sin(wd * t)
+    q = q + decay * (P * co + R * si)
+    qd = qd + decay * ((-sigma * P + wd * R) * co + (-sigma * R - wd * P) * si)
+    return q, qd, -(2 * zeta * w * qd + w**2 * q)
+
+
+def hann_sine_sum(B, f, T):
+    """``sin^2(pi t / T) sum B_j sin(2 pi f_j t)`` as a plain sum of sines (amplitudes,
+    angular frequencies, phases): ``sin^2 = (1 - cos mu t) / 2``, ``mu = 2 pi / T``, and
+    ``sin(nu t) cos(mu t) = (sin((nu + mu) t) + sin((nu - mu) t)) / 2``. The window
+    makes the record start and end at rest, as a band-limited record does."""
+    nu, mu = 2 * np.pi * np.asarray(f), 2 * np.pi / T
+    amp = np.concatenate([B / 2, -B / 4, -B / 4])
+    return amp, np.concatenate([nu, nu + mu, nu - mu]), np.zeros(3 * len(B))
+
+
+def half_sine_as_sines(T):
+    """A half-sine over ``[0, T]`` is, inside the pulse, the sine of ``pi / T``."""
+    return np.array([1.0]), np.array([np.pi / T]), np.array([0.0])
+
+
+def haversine_as_sines(T):
+    """``sin^2(pi t / T) = 1/2 - cos(2 pi t / T) / 2``: a constant (frequency 0, phase
+    pi/2) and a cosine (phase pi/2)."""
+    return np.array([0.5, -0.5]), np.array([0.0, 2 * np.pi / T]), np.full(2, np.pi / 2)
+
+
+def closed_form_primary(parts, f, zeta, T, per_cycle=4000):
+    """Largest |absolute acceleration| over ``[0, T]`` of the closed form, on a grid of
+    ``per_cycle`` points per cycle at ``f`` (crest missed by ``1 - cos(pi/4000)`` =
+    3e-7 at most) polished by a bounded scalar search."""
+    n = int(per_cycle * max(f * T, 1.0)) + 1
+    t = np.linspace(0.0, T, n)
+    y = np.abs(sine_sum_response(*parts, f, zeta, t)[2])
+    j = int(np.argmax(y))
+    lo, hi = t[max(j - 1, 0)], t[min(j + 1, n - 1)]
+    r = minimize_scalar(lambda s: -abs(sine_sum_response(*parts, f, zeta, np.array([s]))[2][0]),
+                        bounds=(lo, hi), method="bounded", options={"xatol": 1e-13})
+    return max(y[j], -r.fun)
+
+
+def test_sine_sum_closed_form_against_fine_filtering():
+    # The reference itself, against our exact filter of the same signal sampled at
+    # 200 kHz (piecewise linear there: ~1e-6 from the smooth one, sinc^2 at 1000+
+    # samples per cycle); 1e-5 allowed.
+    parts = hann_sine_sum(np.array([1.0, 0.7]), [60.0, 175.0], 0.3)
+    t = np.arange(60_001) / 2e5
+    a = (parts[0] * np.sin(np.outer(t, parts[1]) + parts[2])).sum(axis=1)
+    f = np.array([60.0, 175.0])
+    s = shock.srs(a, 2e5, f, zeta=0.05)
+    ref = [closed_form_primary(parts, fi, 0.05, 0.3) for fi in f]
+    np.testing.assert_allclose(s.primary, ref, rtol=1e-5)
+
+
+@pytest.mark.parametrize("shape, parts, omega", [
+    ("half-sine", half_sine_as_sines, np.pi), ("haversine", haversine_as_sines, 2 * np.pi)])
+def test_smooth_pulses_converge_to_closed_form(shape, parts, omega):
+    # The sampled pulse is the smooth one up to the linear-interpolation error, at most
+    # (Omega h)^2 / 8 of a sinusoid of angular frequency Omega (pi/T for the half-sine,
+    # 2 pi/T for the haversine): the primary spectrum's error must fall with slope 2 as
+    # the rate doubles (in (1.9, 2.1)) and stay below that bound (measured ~1/2 of it).
+    T, zeta = 0.01, 0.05
+    f = np.array([30.0, 140.0, 400.0])
+    ref = np.array([closed_form_primary(parts(T), fi, zeta, T) for fi in f])
+    errors = []
+    for rate in (1600.0, 3200.0, 6400.0, 12800.0):
+        rec = gs.pulse(shape, 1.0, T, rate, 1.0)
+        errors.append(np.abs(shock.srs(rec.acceleration, rate, f, zeta=zeta).primary
+                             / ref - 1))
+    slopes = -np.diff(np.log2(np.array(errors)), axis=0)
+    assert np.all((slopes > 1.9) & (slopes < 2.1)), slopes
+    assert np.all(errors[-1] < (omega / T / 12800.0) ** 2 / 8), errors[-1]
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"shape": "sine"}, "shape = 'sine': must be one of 'half-sine', "),
+    ({"duration": 0.0}, "duration = 0.0: must be finite and > 0"),
+    ({"duration": -1.0}, "duration = -1.0: must be finite and > 0"),
+    ({"duration": 1e-6}, "duration = 1e-06: spans 0.002 samples at 2000 samples/s"),
+    ({"duration": np.nan}, "duration = nan: must be finite"),
+    ({"duration": np.inf}, "duration = inf: must be finite"),
+    ({"duration": 0.0503}, "duration = 0.0503: is not a whole number of samples"),
+    ({"peak_g": -0.5}, "peak_g = -0.5: must be finite and > 0"),
+    ({"sample_rate": 0.0}, "sample_rate = 0.0: must be finite and > 0"),
+])
+def test_pulse_bad_input_one_line(kwargs, message):
+    args = {"shape": "half-sine", "peak_g": 0.5, "duration": 0.05,
+            "sample_rate": 2000.0, "gravity": G} | kwargs
+    with pytest.raises(InputError) as err:
+        gs.pulse(**args)
+    text = str(err.value)
+    assert text.startswith(message) and "\n" not in text
+
+
+def test_pulse_not_whole_suggests_rates():
+    with pytest.raises(InputError) as err:
+        gs.pulse("square", 0.5, 0.0503, 2000.0, G)
+    # 100.6 samples: the two rates that make it 100 or 101 samples, or the duration
+    # of 101 samples at 2000 samples/s.
+    assert "1988.0716 or 2007.9523 samples/s" in str(err.value)
+    assert "0.0505 s" in str(err.value)
+
+
+# --- samples per cycle: the warning and the band-limited reading -------------------
+
+
+def sampled(parts, T, rate):
+    t = np.arange(int(round(T * rate)) + 1) / rate
+    return (parts[0] * np.sin(np.outer(t, parts[1]) + parts[2])).sum(axis=1)
+
+
+def test_undersampled_record_warns_with_the_remedy():
+    a = sampled(hann_sine_sum(np.array([1.0]), [100.0], 0.2), 0.2, 1000.0)
+    with pytest.warns(shock.UndersampledWarning) as record:
+        shock.srs(a, 1000.0, [50.0, 175.0], zeta=0.05)
+    (w,) = record
+    text = str(w.message)
+    assert isinstance(w.message, UserWarning)
+    assert "5.71 samples per cycle at 175 Hz" in text
+    assert ">= 1750 samples/s" in text and "band_limited=True" in text
+    # 1 - sinc^2(1/5.71): the largest loss of the linear reading there.
+    assert f"{1 - np.sinc(175 / 1000) ** 2:.1%} low" in text
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # 10 per cycle, or band-limited: silent
+        shock.srs(a, 1000.0, [50.0, 100.0], zeta=0.05)
+        shock.srs(a, 1000.0, [50.0, 175.0], zeta=0.05, band_limited=True)
+        shock.force_srs(a, 1000.0, [50.0, 175.0], zeta=0.05, band_limited=True)
+
+
+def test_band_limited_reading_against_sine_sum_closed_form():
+    # A Hann-windowed sum of sines at 60, 110 and 175 Hz sampled at 1 kHz (5.7 samples
+    # per cycle at 175 Hz), Q = 10, against the closed-form transient response (no
+    # sampling at all). Read as linear between samples the spectrum is low by up to
+    # 1 - sinc^2(f / f_s) (10 % at 175 Hz for content there; 7.5 % measured with the
+    # window's side bands below it). band_limited resamples by 4 (22.9 per cycle), which
+    # leaves at most 1 - sinc^2(175 / 4000) = 0.63 % of that reading, plus 1e-3 for
+    # resample_poly's Kaiser FIR (its passband ripple and edge ringing): measured 0.44 %.
+    T, rate, zeta = 1.0, 1000.0, 0.05
+    parts = hann_sine_sum(np.array([1.0, 0.7, 0.5]), [60.0, 110.0, 175.0], T)
+    a = sampled(parts, T, rate)
+    f = np.array([40.0, 60.0, 85.0, 110.0, 140.0, 175.0])
+    ref = np.array([closed_form_primary(parts, fi, zeta, T, per_cycle=400) for fi in f])
+    with pytest.warns(shock.UndersampledWarning):
+        linear = shock.srs(a, rate, f, zeta=zeta).primary
+    band = shock.srs(a, rate, f, zeta=zeta, band_limited=True)
+    assert band.sample_rate == 4 * rate
+    tol = 1 - np.sinc(f.max() / band.sample_rate) ** 2 + 1e-3
+    assert np.all(np.abs(band.primary / ref - 1) <= tol), band.primary / ref - 1
+    assert linear[-1] / ref[-1] - 1 < -0.05  # what the option fixes
+    # Independent second check: pyyeti's srs with its own (Lanczos) resampling to 80
+    # points per cycle, within its sinc^2 loss there (5e-4) plus 1e-3 of the reference.
+    pyyeti_srs = pytest.importorskip("pyyeti.srs")
+    theirs = pyyeti_srs.srs(a, rate, f, 1 / (2 * zeta), ppc=80, parallel="no")
+    np.testing.assert_allclose(theirs, ref, rtol=1.5e-3)
+    np.testing.assert_allclose(band.primary, theirs, rtol=tol + 1.5e-3)
+
+
+def test_band_limited_resample():
+    rng = np.random.default_rng(2)
+    a = np.convolve(rng.standard_normal(400), np.hanning(25), mode="same")
+    fine, rate = shock.band_limited_resample(a, 1000.0, 175.0)
+    # ceil(20 * 175 / 1000) = 4: same duration, every original sample time kept.
+    assert rate == 4000.0 and fine.size == 4 * (a.size - 1) + 1
+    # Not exact (a FIR; the record taken as zero outside, here non-zero at its ends):
+    # measured 6e-4 of the peak, at the ends.
+    assert np.max(np.abs(fine[::4] - a)) < 2e-3 * np.abs(a).max()
+    same, r = shock.band_limited_resample(a, 1000.0, 50.0)  # 20 per cycle already
+    assert r == 1000.0 and np.array_equal(same, a)
+    with pytest.raises(InputError, match="band_limited = 1: must be true or false"):
+        shock.srs(a, 1000.0, [10.0], band_limited=1)

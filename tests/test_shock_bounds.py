@@ -3,12 +3,14 @@ modal moment history against a direct Newmark integration of the full model, the
 absolute-sum bound against the exact peak, the CLI."""
 
 import json
+import warnings
 
 import numpy as np
 import pytest
 
 from beams.assembly import assemble_model
 from fem.errors import InputError, ModelError
+from loads.analyses.shock import shock_analysis
 from loads.cli import main
 from loads.environment import ground_shock as records
 from loads.response import shock_bounds as sb
@@ -98,6 +100,9 @@ def test_modal_moment_history_matches_direct_newmark():
     assert nm.worst(nm.elastic_moment) > 10 * nm.worst(nm.direct_moment)
 
 
+# The study records are sampled at 400/s for content below 12 Hz (33 samples per cycle
+# there); the 62 Hz mode gets 6.5 per cycle of what is there: the warning is expected.
+@pytest.mark.filterwarnings("ignore::loads.response.shock_spectra.UndersampledWarning")
 def test_absolute_sum_never_below_exact(launcher):
     _, modes, gamma = launcher
     for rec in records.study_records(G, fast=True):
@@ -191,3 +196,143 @@ def test_cli_shock(tmp_path, capsys, launcher):
     sd = shock.srs(rec.acceleration, rec.sample_rate, modes.frequency, zeta=0.02,
                    kind="relative_displacement").maximax
     np.testing.assert_allclose([m["sd"] for m in data["modes"]], sd, rtol=1e-12)
+
+
+# --- the analysis on any vehicle: options checked against the model -----------------
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return default_vehicle()
+
+
+def one_line_error(call, **kwargs):
+    with pytest.raises(InputError) as err:
+        call(**kwargs)
+    text = str(err.value)
+    assert "\n" not in text
+    return text
+
+
+@pytest.mark.parametrize("overrides, start", [
+    ({"duration": 0.0}, "shock option duration = 0.0: must be finite and > 0"),
+    ({"duration": -1.0}, "shock option duration = -1.0: must be finite and > 0"),
+    ({"duration": np.nan}, "shock option duration = nan: must be finite"),
+    ({"duration": np.inf}, "shock option duration = inf: must be finite"),
+    # the default vehicle's 2000 samples/s: 0.002 samples in the pulse
+    ({"duration": 1e-6}, "shock option duration = 1e-06: spans 0.002 samples at 2000 "
+     "samples/s: at least 4 are needed"),
+    # derived rate: 20 samples need 2e7 samples/s, an exact history far too large
+    ({"duration": 1e-6, "sample_rate": None}, "shock option duration = 1e-06: too short "
+     "for this model"),
+    ({"shape": "sine"}, "shock option shape = 'sine': must be one of 'half-sine', "
+     "'haversine', 'terminal-peak-sawtooth', 'initial-peak-sawtooth', 'triangle', "
+     "'square'"),
+    ({"peak_g": -0.5}, "shock option peak_g = -0.5: must be finite and > 0"),
+    ({"n_modes": 1000}, "shock option n_modes = 1000: the model has only"),
+    ({"sample_rate": 1e7}, "shock option sample_rate = 10000000.0: too high"),
+])
+def test_analysis_refuses_bad_options_in_one_line(vehicle, overrides, start):
+    text = one_line_error(shock_analysis, vehicle=vehicle, **overrides)
+    assert text.startswith(start), text
+
+
+def test_errors_say_what_to_change_in_the_cli_names(vehicle):
+    short = one_line_error(shock_analysis, vehicle=vehicle, duration=1e-6,
+                           sample_rate=None)
+    # the shortest pulse that fits: 20 samples, 12 modes, 3 periods of mode 1
+    f1 = float(vehicle.configuration("launcher", 0.0).modes(1).frequency[0])
+    assert f"use a duration >= {12 * 3 / f1 * 20 / 5e7:.2g} s" in short
+    assert "--duration on `shock`, --shock-duration on `report`, duration in " \
+           "[analysis.shock]" in short
+    assert "-n/--n-modes on `shock`" in one_line_error(shock_analysis, vehicle=vehicle,
+                                                         n_modes=1000)
+    odd = one_line_error(shock_analysis, vehicle=vehicle, duration=0.0503)
+    assert "--sample-rate on `shock`, --shock-sample-rate on `report`" in odd
+
+
+def test_cli_bad_duration_exits_2_with_one_line(tmp_path, capsys):
+    for value in ("0", "-1", "1e-6"):
+        assert main(["shock", "--out", str(tmp_path), "--duration", value]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"error: shock option duration = {float(value)!r}")
+        assert err.count("\n") == 1
+
+
+def test_report_and_shock_have_the_new_flags(capsys):
+    for argv, flags in ((["report", "--help"], ("--shock-shape", "--shock-sample-rate",
+                                                "--shock-duration", "--shock-peak-g")),
+                        (["shock", "--help"], ("--shape", "--sample-rate",
+                                               "--band-limited", "--no-band-limited"))):
+        with pytest.raises(SystemExit):
+            main(argv)
+        text = capsys.readouterr().out
+        assert all(f in text for f in flags), argv
+    assert "terminal-peak-sawtooth" in text
+
+
+def test_derived_sample_rate_resolves_modes_and_pulse(vehicle):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no under-sampling warning from the derived rate
+        r = shock_analysis(vehicle, sample_rate=None)
+    f_max, rate, T = r.modes.frequency.max(), r.record.sample_rate, r.options.duration
+    assert rate >= 20 * f_max and rate >= 10 * r.spectra["relative_displacement"].frequency[-1]
+    steps = rate * T
+    assert steps >= 20 and abs(steps - round(steps)) < 1e-9 * steps
+    assert rate < 30 * f_max + 1 / T  # the smallest whole-sample rate above 30 f_max
+    assert r.summary.moment_ratio[0] >= 1.0
+
+
+def test_modes_above_n_modes_are_named(vehicle):
+    r = shock_analysis(vehicle)
+    f13 = vehicle.configuration("launcher", 0.0).modes(13).frequency[12]
+    assert r.notes[0] == f"modes 13 and up (from {f13:.3g} Hz) left out: above n_modes = 12"
+
+
+def test_coarse_sample_rate_warns_and_leaves_out_modes_above_nyquist(vehicle, tmp_path):
+    # 100 samples/s: Nyquist 50 Hz drops mode 12 (61.9 Hz), and 49.5 Hz (mode 11) gets
+    # 2 samples per cycle: a UserWarning naming the option in all three spellings and the
+    # default rate for these modes and pulse (1860 samples/s).
+    with pytest.warns(UserWarning) as caught:
+        r = shock_analysis(vehicle, sample_rate=100.0)
+    (w,) = [c for c in caught if issubclass(c.category, shock.UndersampledWarning)]
+    text = str(w.message)
+    for part in ("--sample-rate on `shock`", "--shock-sample-rate on `report`",
+                 "sample_rate in [analysis.shock]", "1860 samples/s is enough"):
+        assert part in text
+    assert r.modes.n == 11
+    nyq = [n for n in r.notes if "Nyquist" in n]
+    assert nyq == [f"mode 12 ({vehicle.configuration('launcher', 0.0).modes(12).frequency[11]:.3g}"
+                   " Hz) left out: above the record's Nyquist frequency 50 Hz (sample_rate ="
+                   " 100 samples/s; 1860 keeps them: --sample-rate on `shock`, "
+                   "--shock-sample-rate on `report`, sample_rate in [analysis.shock])"]
+    assert text in r.notes
+    # the bound still holds on what was kept, and the presenter prints the notes
+    assert np.all(r.bounds.moment.abs >= r.exact.moment * (1 - 1e-9))
+    from loads.report.shock import shock_output
+
+    out = shock_output(r, tmp_path)
+    assert all(n in out.notes for n in r.notes) and out.data["notes"] == list(r.notes)
+
+
+def test_band_limited_option_resamples_without_warning(vehicle):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = shock_analysis(vehicle, sample_rate=200.0, band_limited=True, n_modes=6)
+    # 6 modes up to 8.16 Hz: spectra to 24.5 Hz, 8.2 per cycle at 200/s; resampled by
+    # ceil(20 * 24.5 / 200) = 3.
+    top = r.spectra["absolute_acceleration"].frequency[-1]
+    assert r.record.sample_rate == 200.0 * np.ceil(20 * top / 200.0)
+    assert "band-limited" in r.record.name
+    assert r.record.duration == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("shape", ["half-sine", "haversine", "terminal-peak-sawtooth",
+                                   "initial-peak-sawtooth", "triangle", "square"])
+def test_every_shape_keeps_the_absolute_sum_bound(vehicle, shape):
+    r = shock_analysis(vehicle, shape=shape, n_modes=6)
+    assert r.record.family == shape
+    assert np.abs(r.record.acceleration).max() == pytest.approx(0.5 * vehicle.g, rel=1e-12)
+    # Continuous spectra bound the sampled exact history (jumps included: the spectra
+    # take a jump at the end as instantaneous, the exact history as one fine step).
+    assert np.all(r.bounds.moment.abs >= r.exact.moment - 1e-9 * r.exact.moment.max())

@@ -70,7 +70,7 @@ def test_configuration_bad_inputs(vehicle):
     with pytest.raises(InputError, match="config"):
         vehicle.configuration("orbit")
     with pytest.raises(InputError, match="time"):
-        vehicle.configuration("flight", 146.0)  # coast between stages
+        vehicle.configuration("flight", -1.0)
     with pytest.raises(InputError, match="time"):
         vehicle.configuration("launcher", 10.0)
 

@@ -63,7 +63,7 @@ TOML_CASES = [
                                                  "29.0: must be a station of the station"),
     ("gimbal = 27.8", "gimbal = 30.5", "gimbal = 30.5: must lie on the flying stack"),
     ("density = 0.44", "density = -0.44", "density = -0.44"),
-    ("time = 60.0  ", "time = 146.0  ", "no stage is burning then"),
+    ("time = 60.0  ", "time = -1.0  ", '[[flight_condition]] #1 "max q" time = -1.0: must be'),
     ("sample_rate = 2000.0", "sample_rate = 0.0", "[analysis.shock] sample_rate = 0.0: must"),
     # parts that do not fit together
     ("stage = 2\ntop = 5.0", "stage = 3\ntop = 5.0", "stage = 3: names no [[stage]]"),

@@ -1,7 +1,10 @@
 """The in-flight analysis (seed 001 secs. 2-4, Figs. 10-14): the coupled model of
-:mod:`loads.flight` at one flight condition, its closed-loop poles and loop margins, the
-response to a discrete gust with the bending moments by mode acceleration, and the rms
-loads in continuous turbulence.
+:mod:`loads.flight` at one flight condition, its poles and margins (closed loop for a
+burning gimballed stage with an autopilot; open loop, with the airframe's static margin,
+weathercock and body-bending stability, otherwise), the response to a discrete gust with
+the bending moments by mode acceleration, and the rms loads in continuous turbulence.
+An unstable model gets its stability table and no gust loads (they would grow without
+bound): :attr:`FlightResult.skipped` says why.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from beams.conventions import node_section
+from fem.errors import ModelError
 from loads.environment.flight_condition import FlightCondition
 from loads.environment.spectra import GustSpectrum
 from loads.flight.model import FlightModel, flight_model
@@ -50,9 +54,11 @@ class FlightResult:
     vehicle, units, options : as run (``options`` with the gust length and amplitude,
         the turbulence and the condition resolved).
     model : the coupled linear model; stability : poles and margins.
-    gust : the discrete-gust time response; random : rms loads in turbulence.
+    gust : the discrete-gust time response; random : rms loads in turbulence (both
+        None when the model is unstable: ``skipped`` says so, else it is "").
     gust_amplitude, gust_length : the gust met.
-    station : the node where the gust's total moment peaks (forward of the gimbal).
+    station : the node where the gust's total moment peaks (forward of the gimbal; None
+        without a gust response).
     """
 
     vehicle: str
@@ -60,18 +66,24 @@ class FlightResult:
     options: FlightOptions
     model: FlightModel
     stability: StabilityTable
-    gust: GustTimeResponse
-    random: RandomGustLoads
+    gust: GustTimeResponse | None
+    random: RandomGustLoads | None
     gust_amplitude: float
     gust_length: float
-    station: float
+    station: float | None
+    skipped: str = ""
 
     def rms_at(self, station: float) -> float:
+        if self.random is None:
+            raise ModelError(f"no turbulence loads: {self.skipped}")
         e, end = node_section(self.random.element_x, station)
         return float(self.random.rms_moment[e, end])
 
     def rows(self) -> list[GustPeakRow]:
+        """Peak and rms moments per element (empty without a gust response)."""
         g, r = self.gust, self.random
+        if g is None or r is None:
+            return []
         return [GustPeakRow(float(g.element_x[e, 0]), float(np.abs(g.moment[e, 0]).max()),
                             float(np.abs(g.moment_static[e, 0]).max()),
                             float(np.abs(g.moment_dynamic[e, 0]).max()),
@@ -105,7 +117,8 @@ def flight_analysis(vehicle: Vehicle, options: FlightOptions | None = None,
                     **overrides: Any) -> FlightResult:
     """Build the coupled model of ``vehicle`` at the flight condition of ``options``
     (default: the vehicle's ``[analysis.flight]`` and first ``[[flight_condition]]``),
-    its stability table, the discrete-gust and turbulence responses."""
+    its stability table, and, if it is stable, the discrete-gust and turbulence
+    responses."""
     opts = merged(options or vehicle.options(FlightOptions), overrides)
     cond = flight_condition(vehicle, opts)
     model = flight_model(vehicle, cond, None, opts.n_modes, opts.bending_zeta,
@@ -113,12 +126,20 @@ def flight_analysis(vehicle: Vehicle, options: FlightOptions | None = None,
     amplitude = opts.gust_amplitude or vehicle.units.design_gust_speed
     # default length: the gust lasts one first-bending period, t_g = L / V
     length = opts.gust_length or cond.velocity * first_bending_period(model)
+    tab = stability(model)
+    resolved = replace(opts, gust_amplitude=amplitude, gust_length=length)
+    if not tab.stable:
+        why = (f"the {model.loop}-loop model is unstable (see its poles): no gust or "
+               "turbulence loads, they would grow without bound")
+        return FlightResult(vehicle.name, vehicle.units, resolved, model, tab, None, None,
+                            amplitude, length, None, why)
     gust = gust_response(model, opts.gust, amplitude, length, opts.gust_duration,
                          opts.gust_dt)
     rnd = random_gust_loads(model, turbulence(vehicle.units, opts))
     pk = gust.peak_moment()[:, 0]
     fwd = np.flatnonzero(gust.element_x[:, 0] <= model.gimbal)
     station = float(gust.element_x[fwd[np.argmax(pk[fwd])], 0])
-    resolved = replace(opts, gust_amplitude=amplitude, gust_length=length)
-    return FlightResult(vehicle.name, vehicle.units, resolved, model, stability(model), gust,
-                        rnd, amplitude, length, station)
+    resolved = replace(resolved, gust_dt=float(gust.t[1] - gust.t[0]),
+                       gust_duration=float(gust.t[-1]))
+    return FlightResult(vehicle.name, vehicle.units, resolved, model, tab, gust, rnd,
+                        amplitude, length, station)

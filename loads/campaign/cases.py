@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from beams.conventions import node_section
+from fem.errors import ModelError
 from loads.analyses.flight import flight_analysis
 from loads.analyses.ground_wind import ground_wind_loads
 from loads.analyses.modes import modes_analysis
@@ -132,7 +133,7 @@ def ground_wind_case(vehicle: Vehicle, options: Options) -> CaseOutput:
 
 
 def shock_case(vehicle: Vehicle, options: Options) -> CaseOutput:
-    """Half-sine lateral ground shock on the launcher: the modal bounds of the moment."""
+    """Lateral ground-shock pulse on the launcher: the modal bounds of the moment."""
     assert isinstance(options, ShockOptions)
     r = shock_analysis(vehicle, options)
     x = r.configuration.model.stations
@@ -150,6 +151,8 @@ def gust_case(vehicle: Vehicle, options: Options) -> CaseOutput:
     assert isinstance(options, FlightOptions)
     res = flight_analysis(vehicle, options)
     g = res.gust
+    if g is None:
+        raise ModelError(f"gust case: {res.skipped}")
     x = vehicle.configuration("flight", res.model.condition.time).model.stations
     peak = _at(g.element_x, np.abs(g.moment).max(axis=-1), x)
     return CaseOutput(

@@ -1,12 +1,26 @@
-"""Ground-shock records: a half-sine pulse and the synthetic families of the
-conservatism study (sums of decaying sines, earthquake-like filtered noise).
+"""Ground-shock records: single pulses of the test-specification shapes and the
+synthetic families of the conservatism study (sums of decaying sines, earthquake-like
+filtered noise).
 
 A record is a ground acceleration sampled uniformly, linear between samples. Peaks are
 given in g and converted with the ``gravity`` of the caller's unit system.
+
+Pulses (:func:`pulse`) are named as MIL-STD-810H Method 516 and test specifications
+name them, ``A`` the peak and ``u = t / T`` the fraction of the duration ``T``:
+``"half-sine"`` ``A sin(pi u)``, ``"haversine"`` ``A sin^2(pi u)``,
+``"terminal-peak-sawtooth"`` ``A u`` (drops to zero at ``T``),
+``"initial-peak-sawtooth"`` ``A (1 - u)`` (jumps to ``A`` at 0), ``"triangle"``
+``A (1 - |2 u - 1|)`` (symmetric) and ``"square"`` ``A`` (rectangular). The
+piecewise-linear shapes are represented exactly by their samples; a jump at the start is
+a non-zero first sample (a step of the base, the oscillators at rest before it), a jump
+at the end is the record's end (zero input after it), as the spectra of
+:mod:`loads.response.shock_spectra` read a record.
 """
 
 from __future__ import annotations
 
+import typing
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,6 +28,27 @@ from scipy import signal as sps
 
 from fem import checks
 from fem.errors import InputError
+from loads.options import ShockOptions
+
+#: The pulse shapes, in the options' order (one list: :class:`loads.options.ShockOptions`).
+PULSE_SHAPES: tuple[str, ...] = typing.get_args(ShockOptions.PulseShape)
+#: A pulse spans at least this many samples: with 4 steps a half-sine's crest is a sample
+#: and its piecewise-linear area is 5 % low (``(pi/4) cot(pi/8) / 2``); with 2 it is a
+#: triangle (21 % low), and a triangle's apex needs an even count.
+MIN_PULSE_STEPS = 4
+#: ``duration * sample_rate`` must be a whole number to this relative tolerance, so that
+#: the pulse's end (a jump for a square or a sawtooth) falls on a sample; 1e-9 absorbs the
+#: representation of decimal inputs (0.011 * 2000 = 22.000000000000004).
+WHOLE_STEPS_RTOL = 1e-9
+
+_SHAPES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+    "half-sine": lambda u: np.sin(np.pi * u),
+    "haversine": lambda u: np.sin(np.pi * u) ** 2,
+    "terminal-peak-sawtooth": lambda u: u,
+    "initial-peak-sawtooth": lambda u: 1.0 - u,
+    "triangle": lambda u: 1.0 - np.abs(2.0 * u - 1.0),
+    "square": np.ones_like,
+}
 
 
 @dataclass(frozen=True)
@@ -31,29 +66,58 @@ class GroundRecord:
         return (self.acceleration.size - 1) / self.sample_rate
 
 
+def pulse_steps(duration: float, sample_rate: float, field: str = "duration",
+                hint: str = "") -> int:
+    """Number of sample steps in a pulse of ``duration`` s at ``sample_rate``, checked:
+    at least :data:`MIN_PULSE_STEPS` and whole to :data:`WHOLE_STEPS_RTOL`. ``field``
+    and ``hint`` (what to change, appended to the message) let a caller name its own
+    option."""
+    checks.positive(field, duration)
+    checks.positive("sample_rate", sample_rate)
+    steps = duration * sample_rate
+    if steps < MIN_PULSE_STEPS:
+        raise InputError(field, duration, f"spans {steps:.3g} samples at {sample_rate:g} "
+                         f"samples/s: at least {MIN_PULSE_STEPS} are needed (lengthen the "
+                         f"pulse or raise the sample rate){hint}")
+    n = int(round(steps))
+    if abs(n - steps) > WHOLE_STEPS_RTOL * steps:
+        lo, hi = max(np.floor(steps), MIN_PULSE_STEPS), np.ceil(steps)
+        raise InputError(field, duration, f"is not a whole number of samples at "
+                         f"{sample_rate:g} samples/s ({steps:.6g}): the pulse's end must "
+                         f"fall on a sample; use a sample rate of {lo / duration:.8g} or "
+                         f"{hi / duration:.8g} samples/s, or a duration of "
+                         f"{n / sample_rate:.8g} s{hint}")
+    return n
+
+
+def pulse(shape: str, peak_g: float, duration: float, sample_rate: float,
+          gravity: float) -> GroundRecord:
+    """A single ground-acceleration pulse of ``shape`` (:data:`PULSE_SHAPES`, see the
+    module docstring), ``peak_g`` g (``gravity``: g in the caller's units), lasting
+    ``duration`` s, sampled at ``sample_rate`` per second from ``t = 0`` to ``t = T``.
+
+    The duration must span at least :data:`MIN_PULSE_STEPS` samples and a whole number
+    of them (:func:`pulse_steps`); all inputs are checked before anything is computed.
+
+    Example
+    -------
+    >>> pulse("triangle", 2.0, 0.01, 400.0, 9.80665).acceleration / 9.80665
+    array([0., 1., 2., 1., 0.])
+    """
+    checks.choice("shape", shape, PULSE_SHAPES)
+    checks.positive("peak_g", peak_g)
+    checks.positive("gravity", gravity)
+    n = pulse_steps(duration, sample_rate)
+    u = np.arange(n + 1) / n  # t / T, exactly 0 and 1 at the ends
+    a = peak_g * gravity * _SHAPES[shape](u)
+    return GroundRecord(f"{shape} {peak_g:g} g {1e3 * duration:g} ms", shape, a,
+                        float(sample_rate))
+
+
 def half_sine(peak_g: float, duration: float, sample_rate: float, gravity: float
               ) -> GroundRecord:
-    """Half-sine ground acceleration of ``peak_g`` g (``gravity``: g in the caller's
-    units) lasting ``duration`` s, sampled at ``sample_rate`` per second. The duration
-    must span at least 4 samples (a pulse shorter than that is not resolved: raise the
-    sample rate) and be a whole number of samples to 1e-9."""
-    checks.positive("peak_g", peak_g)
-    checks.positive("duration", duration)
-    checks.positive("sample_rate", sample_rate)
-    checks.positive("gravity", gravity)
-    steps = duration * sample_rate
-    if steps < 4:
-        raise InputError("duration", duration, f"spans {steps:.3g} samples at "
-                                f"{sample_rate:g} samples/s: at least 4 are needed (raise "
-                                "the sample rate)")
-    n = int(round(steps))
-    if abs(n - steps) > 1e-9 * steps:
-        raise InputError("duration", duration, f"is not a whole number of samples "
-                                f"at {sample_rate:g} samples/s ({steps:.6g})")
-    t = np.arange(n + 1) / sample_rate
-    a = peak_g * gravity * np.sin(np.pi * t / (n / sample_rate))
-    return GroundRecord(f"half-sine {peak_g:g} g {1e3 * duration:g} ms", "half-sine",
-                        a, float(sample_rate))
+    """:func:`pulse` of shape ``"half-sine"``."""
+    return pulse("half-sine", peak_g, duration, sample_rate, gravity)
 
 
 def decaying_sines(seed: int, gravity: float, peak_g: float = 0.3, duration: float = 8.0,

@@ -2,12 +2,19 @@ r"""Gust response of the coupled in-flight model: discrete gusts in time, random
 in frequency, bending moments by mode acceleration (seed 001 eqs 24-27, Figs. 12-14),
 and the limit cycle of a hydraulic damping that turns negative (seed sec. 4.1).
 
+Every response runs through :meth:`FlightModel.gust_system`: the closed loop of a
+controlled vehicle, the open-loop plant otherwise (no engine: ``delta`` and ``delta_c``
+are zero, and the loads have the first two patterns only). An open-loop model's drift
+root (:mod:`loads.flight.stability`) is allowed; any other pole with ``Re s >= 0`` is
+refused.
+
 Loads
 -----
 The airframe carries four load patterns (:attr:`FlightModel.system`): the running aero
 load per unit ``alpha_T``, the engine's lateral force at the gimbal
-``F_g = -T_c delta - T psi_el(x_g)``, and the swiveling engines' extra inertia at their
-CG, a force ``-m_e l delta''`` and a couple ``-J_e delta''``. With their histories
+``F_g = -T_c delta - T psi_el(x_g)`` (open loop: ``-T psi_el(x_g)``), and, closed loop,
+the swiveling engines' extra inertia at their CG, a force ``-m_e l delta''`` and a couple
+``-J_e delta''``. With their histories
 ``g(t)``, the pseudostatic moment is ``M_R = sum_k M_s,k(x) g_k(t)`` (inertia relief of a
 free vehicle), the dynamic part ``M_F = -sum_n m_n(x) (q_n'' + 2 zeta_n w_n q_n') / w_n^2``
 and the total ``M_T = M_R + M_F`` (mode acceleration, seed eq 24 with its damping term);
@@ -24,6 +31,13 @@ applied at once along the vehicle (as the seed's eq 15; no nose-to-tail lag).
 at ``t_g / 2`` and back to zero at ``t_g``; ``t_g = L_g / V_0`` for gust length ``L_g``
 (twice the gradient distance). Time responses use python-control's
 :func:`control.forced_response` (exact for inputs linear between samples).
+
+Time grid from the model (:func:`gust_grid`): the output step ``dt`` is 1/20 of the
+shorter of the shortest period kept (highest elastic mode) and the gust time ``t_g``, so
+that the highest mode's peaks are sampled within ``1 - cos(pi/20)`` = 1.2 % and the gust
+by 20 points; the duration is ``t_g`` plus one period ``2 pi / Im s`` of the slowest
+oscillatory pole of the system integrated (the attitude loop, or the weathercock pair):
+the first overshoot after the gust comes within half of it.
 
 Random gusts: ``E[M^2] = int |H_M(i w)|^2 P_alpha(w) dw`` with the closed-loop transfer
 ``H_M`` from ``alpha_g`` to the moment and ``P_alpha`` of
@@ -46,7 +60,7 @@ from loads.environment.gusts import discrete_gust
 from loads.environment.spectra import GustSpectrum
 from loads.flight.actuator import RateDamping
 from loads.flight.model import FlightModel
-from loads.options import FlightOptions
+from loads.flight.stability import stability
 from loads.response.random_response import frequency_grid
 from loads.response.recovery import ModalHistory, acceleration_terms
 
@@ -58,12 +72,13 @@ class GustTimeResponse:
     Attributes
     ----------
     t : (n_t,) s; alpha_g, alpha_T : (n_t,) rad; delta, delta_rate, delta_acc : engine
-    angle (rad), rate, acceleration; delta_c : command (rad); theta : rigid pitch (rad).
+    angle (rad), rate, acceleration; delta_c : command (rad) (all four zero for an
+    open-loop model: no engine DOF); theta : rigid pitch (rad).
     q, qd, qdd : (N, n_t) elastic modal coordinates and derivatives (mass-normalized).
     element_x : (n_el, 2) stations; moment_static (M_R), moment_dynamic (M_F),
     moment (M_T = M_R + M_F), moment_displacement (eq 25) : (n_el, 2, n_t) N m.
     histories : (4, n_t) the pattern histories ``[alpha_T, F_g, -m_e l delta'',
-    -J_e delta'']``.
+    -J_e delta'']`` ((2, n_t), ``[alpha_T, F_g]``, open loop).
     """
 
     t: np.ndarray
@@ -97,24 +112,58 @@ class GustTimeResponse:
         return np.abs(self.moment).max(axis=-1)
 
 
-def gust_response(model: FlightModel, shape: str, amplitude: float, length: float,
-                  duration: float = FlightOptions().gust_duration, dt: float | None = None
-                  ) -> GustTimeResponse:
-    """Closed-loop time response to a discrete gust of ``shape`` (``"1-cosine"`` or
-    ``"triangular"``), velocity ``amplitude`` and ``length``, over ``duration`` s.
+#: Output step: this fraction of the shorter of the shortest period kept and the gust
+#: time (peaks within 1 - cos(pi / 20) = 1.2 %; see the module docstring).
+STEPS_PER_PERIOD = 20
+#: Periods of the slowest oscillatory pole simulated after the gust.
+PERIODS_AFTER_GUST = 1.0
+#: Largest number of output samples: the three moment histories take n_el x 2 x n_t
+#: floats each (about 0.5 GB at 50 elements).
+MAX_SAMPLES = 200_000
+#: How the command line names the options that set the time grid.
+_FLAGS = {"dt": "--gust-dt on flight, --flight-gust-dt on the report",
+          "duration": "--gust-duration on flight, --flight-gust-duration on the report"}
 
-    ``dt`` (s) is the output spacing (the solution is exact between samples for the
-    piecewise-linear input); default 1/80 of the first bending period, so that the
-    peaks are sampled within ``1 - cos(pi / 80)`` = 0.08 %.
-    """
+
+def gust_grid(model: FlightModel, gust_time: float, duration: float | None = None,
+              dt: float | None = None) -> np.ndarray:
+    """Output times (s) of a gust response: ``dt`` and ``duration`` as given, or from
+    the model (module docstring) where None; errors name the command-line options."""
+    checks.positive("gust time", gust_time)
     if dt is None:
-        dt = first_bending_period(model) / 80
-    checks.positive("dt", dt)
-    checks.positive("duration", duration)
+        dt = min(2 * np.pi / float(model.omega.max()), gust_time) / STEPS_PER_PERIOD
+    elif not dt > 0:
+        raise InputError("gust_dt", dt, f"must be > 0 s ({_FLAGS['dt']})")
+    if duration is None:
+        p = np.asarray(model.gust_system().poles())
+        osc = p.imag[p.imag > 0]
+        slow = 2 * np.pi / osc.min() if osc.size else 0.0
+        duration = gust_time + PERIODS_AFTER_GUST * slow
+    elif not duration > 0:
+        raise InputError("gust_duration", duration, f"must be > 0 s ({_FLAGS['duration']})")
     if duration <= 10 * dt:
-        raise InputError("duration", duration, f"must exceed 10 dt = {10 * dt:g} s")
+        raise InputError("gust_duration", duration, f"must exceed 10 gust_dt = {10 * dt:g} "
+                         f"s: raise it ({_FLAGS['duration']}) or lower the step "
+                         f"({_FLAGS['dt']})")
+    if duration / dt > MAX_SAMPLES:
+        raise InputError("gust_duration", duration, f"/ gust_dt {dt:g} s gives more than "
+                         f"{MAX_SAMPLES} samples: shorten it ({_FLAGS['duration']}) or "
+                         f"raise the step ({_FLAGS['dt']})")
+    return np.arange(0.0, duration + 0.5 * dt, dt)
+
+
+def gust_response(model: FlightModel, shape: str, amplitude: float, length: float,
+                  duration: float | None = None, dt: float | None = None
+                  ) -> GustTimeResponse:
+    """Time response (closed loop, or open loop for an open-loop model) to a discrete
+    gust of ``shape`` (``"1-cosine"`` or ``"triangular"``), velocity ``amplitude`` and
+    ``length``, over ``duration`` s at output step ``dt`` s (None: from the model,
+    :func:`gust_grid`; the solution is exact between samples for the piecewise-linear
+    input).
+    """
     V = model.condition.velocity
-    t = np.arange(0.0, duration + 0.5 * dt, dt)
+    checks.positive("length", length)
+    t = gust_grid(model, length / V, duration, dt)
     a_g = discrete_gust(shape, amplitude, length, V, t)
     return response_to(model, t, a_g)
 
@@ -127,21 +176,36 @@ def first_bending_period(model: FlightModel) -> float:
 
 
 def response_to(model: FlightModel, t: np.ndarray, alpha_g: np.ndarray) -> GustTimeResponse:
-    """Closed-loop response to a gust angle-of-attack history ``alpha_g`` at ``t``."""
-    cl = model.closed_loop()
-    _require_stable(cl)
-    U = np.zeros((3, t.size))
+    """Response to a gust angle-of-attack history ``alpha_g`` at ``t``."""
+    sys = model.gust_system()
+    _require_stable(model, sys)
+    U = np.zeros((len(sys.input_labels), t.size))
     U[0] = alpha_g
-    res = ct.forced_response(cl, T=t, U=U)
-    return _assemble(model, t, alpha_g, np.asarray(res.outputs), list(cl.output_labels))
+    res = ct.forced_response(sys, T=t, U=U)
+    return _assemble(model, t, alpha_g, np.asarray(res.outputs), list(sys.output_labels))
 
 
-def _require_stable(cl) -> None:
-    p = np.asarray(cl.poles())
-    if np.any(p.real >= 0):
-        worst = p[np.argmax(p.real)]
-        raise ModelError(f"the closed loop is unstable (pole {worst:.4g}): a gust response "
-                         "grows without bound; see loads.flight.stability.stability")
+def _require_stable(model: FlightModel, sys) -> None:
+    p = np.asarray(sys.poles())
+    if model.loop == "open":
+        bad = [r.s for r in stability(model).poles if r.label != "drift" and r.s.real >= 0]
+    else:
+        bad = list(p[p.real >= 0])
+    if bad:
+        worst = max(bad, key=lambda s: s.real)
+        raise ModelError(f"the {model.loop} loop is unstable (pole {worst:.4g}): a gust "
+                         "response grows without bound; see loads.flight.stability.stability")
+
+
+def _engine_histories(model: FlightModel, q, delta, delta_acc) -> np.ndarray:
+    """The histories of the load patterns after the aero one: ``F_g`` and (closed loop)
+    the engine's inertia force and couple, from the modal coordinates and ``delta``."""
+    Tc = 0.0 if model.control is None else model.thrust * model.control.swivel_fraction
+    F_g = -Tc * delta - model.thrust * (model.psi_g @ q)
+    e = model.engine
+    if e is None:
+        return np.asarray(F_g)[None]
+    return np.vstack([F_g, -e.mass * e.offset * delta_acc, -e.inertia * delta_acc])
 
 
 def _assemble(model: FlightModel, t, alpha_g, Y, labels) -> GustTimeResponse:
@@ -152,13 +216,13 @@ def _assemble(model: FlightModel, t, alpha_g, Y, labels) -> GustTimeResponse:
     q = X[[idx[f"q{i + 1}"] for i in range(N)]]
     qd = X[[idx[f"q{i + 1}'"] for i in range(N)]]
     qdd = Xd[[idx[f"q{i + 1}'"] for i in range(N)]]
-    delta, ddelta = X[idx["delta"]], X[idx["delta'"]]
-    dddelta = Xd[idx["delta'"]]
+    zero = np.zeros(t.size)
+    closed = model.loop == "closed"
+    delta = X[idx["delta"]] if closed else zero
+    ddelta = X[idx["delta'"]] if closed else zero
+    dddelta = Xd[idx["delta'"]] if closed else zero
     alpha_T = Y[labels.index("alpha_T")]
-    e = model.engine
-    Tc = model.thrust * model.control.swivel_fraction
-    F_g = -Tc * delta - model.thrust * (model.psi_g @ q)
-    g = np.vstack([alpha_T, F_g, -e.mass * e.offset * dddelta, -e.inertia * dddelta])
+    g = np.vstack([alpha_T, _engine_histories(model, q, delta, dddelta)])
     md = model.system.modes
     el = model.system.elastic
     m_n = md.moment[:, :, el]
@@ -168,14 +232,15 @@ def _assemble(model: FlightModel, t, alpha_g, Y, labels) -> GustTimeResponse:
     return GustTimeResponse(
         t=t, alpha_g=np.asarray(alpha_g, float), alpha_T=alpha_T, theta=X[idx["theta"]],
         delta=delta, delta_rate=ddelta, delta_acc=dddelta,
-        delta_c=Y[labels.index("delta_c")], q=q, qd=qd, qdd=qdd,
+        delta_c=Y[labels.index("delta_c")] if closed else zero, q=q, qd=qd, qdd=qdd,
         element_x=md.element_x, moment_static=M_R, moment_dynamic=M_F, moment=M_R + M_F,
         moment_displacement=m_n @ q, histories=g)
 
 
 @dataclass(frozen=True)
 class RandomGustLoads:
-    """rms loads of the closed loop under a continuous-turbulence spectrum.
+    """rms loads of the closed loop (or the open loop) under a continuous-turbulence
+    spectrum (``rms_delta`` 0 in the open loop).
 
     element_x : (n_el, 2); rms_moment : (n_el, 2) N m (mode acceleration);
     rms_alpha_T, rms_delta : rad; spectrum : the gust PSD; n_points : quadrature size;
@@ -193,7 +258,8 @@ class RandomGustLoads:
 
 def random_gust_loads(model: FlightModel, spectrum: GustSpectrum,
                       cutoff: float | None = None) -> RandomGustLoads:
-    """rms bending moment, angle of attack and engine angle through the closed loop.
+    """rms bending moment, angle of attack and engine angle through
+    :meth:`FlightModel.gust_system`.
 
     ``cutoff`` (rad/s): the spectrum is integrated up to it; default the highest elastic
     mode kept. Above it the model does not hold: the static correction of mode
@@ -207,8 +273,8 @@ def random_gust_loads(model: FlightModel, spectrum: GustSpectrum,
     w_cut = float(model.omega.max()) if cutoff is None else float(cutoff)
     if not w_cut > 0:
         raise InputError("cutoff", cutoff, "must be > 0 rad/s")
-    cl = model.closed_loop()
-    _require_stable(cl)
+    cl = model.gust_system()
+    _require_stable(model, cl)
     p = np.asarray(cl.poles())
     osc = p[(p.imag > 1e-9)]
     wn, zn = np.abs(osc), -osc.real / np.abs(osc)
@@ -231,20 +297,20 @@ def random_gust_loads(model: FlightModel, spectrum: GustSpectrum,
 
 
 def _moment_transfer(model: FlightModel, cl, omega: np.ndarray) -> dict[str, np.ndarray]:
-    """Closed-loop transfer functions from ``alpha_g`` at ``omega`` (rad/s)."""
+    """Transfer functions of ``cl`` (:meth:`FlightModel.gust_system`) from ``alpha_g``
+    at ``omega`` (rad/s)."""
     G = np.asarray(ct.frequency_response(cl[:, 0], omega).complex)[:, 0, :]  # (out, f)
     labels = list(cl.output_labels)
     n, N = model.n_plant, model.n_modes
     idx = {nm: i for i, nm in enumerate(model.state_names)}
     s = 1j * omega
     q = G[[idx[f"q{i + 1}"] for i in range(N)]]
-    d = G[idx["delta"]]
-    dd = G[n + idx["delta'"]]
+    closed = model.loop == "closed"
+    zero = np.zeros(omega.size, complex)
+    d = G[idx["delta"]] if closed else zero
+    dd = G[n + idx["delta'"]] if closed else zero
     a_T = G[labels.index("alpha_T")]
-    e = model.engine
-    Tc = model.thrust * model.control.swivel_fraction
-    g = np.vstack([a_T, -Tc * d - model.thrust * (model.psi_g @ q),
-                   -e.mass * e.offset * dd, -e.inertia * dd])
+    g = np.vstack([a_T, _engine_histories(model, q, d, dd)])
     w = model.omega[:, None]
     m_n = model.system.modes.moment[:, :, model.system.elastic]
     dyn = (s**2 + 2 * model.zeta[:, None] * w * s) * q / w**2
@@ -288,13 +354,17 @@ def limit_cycle(model: FlightModel, law: RateDamping, alpha_g_t: np.ndarray,
     the oscillation's amplitude is set by a balance of small energy terms, so it is
     integrated tightly) under the gust ``alpha_g_t`` sampled at ``t`` (linear between).
 
-    ``law.damping`` must equal the model's engine damping (the linear model's slope).
+    ``law.damping`` must equal the model's engine damping (the linear model's slope);
+    the model must be closed loop (it has the engine).
     """
+    if model.engine is None:
+        raise InputError("model", model.label, f"is open loop ({model.note}): the limit "
+                         "cycle needs the engine and its hydraulic damper")
     if not np.isclose(law.damping, model.engine.damping, rtol=1e-12):
         raise InputError("law.damping", law.damping,
                          f"must equal the model's engine damping {model.engine.damping}")
     cl = model.closed_loop()
-    _require_stable(cl)
+    _require_stable(model, cl)
     labels = list(cl.output_labels)
     c_rate = cl.C[model.index("delta'")]  # the plant-state outputs come first
     b_g, b_tau = cl.B[:, 0], cl.B[:, 2]

@@ -43,8 +43,12 @@ def check_output(vehicle: Vehicle) -> Output:
         f"units: {u.name} (length {L}, mass {m}, time s, force {u.force}); gravity "
         f"{vehicle.gravity:.6g} {u.label('acceleration')}",
         f"{len(vehicle.masses)} point masses, {len(vehicle.joints)} joints, "
-        f"{len(vehicle.tanks)} tanks, {len(vehicle.stages)} stages; launcher: "
-        + ("none" if vehicle.launcher is None else f"x = {vehicle.launcher.x:g} {L}"),
+        f"{len(vehicle.tanks)} tanks, {len(vehicle.motors)} solid motors, "
+        f"{len(vehicle.stages)} stages; launcher: " + _launcher_text(vehicle, L),
+        "flight conditions: " + (", ".join(
+            f"{c.name or 'unnamed'} at {c.time:.4g} s ({c.velocity:.4g} "
+            f"{u.label('velocity')}, {c.density:.4g} {u.label('density')})"
+            for c in vehicle.flight_conditions) or "none"),
     ]
     campaign = _campaign(vehicle)
     if campaign is not None:
@@ -55,6 +59,14 @@ def check_output(vehicle: Vehicle) -> Output:
             "analyses": {a.name: _uses(vehicle, a.name, a.options) for a in ANALYSES.values()}}
     return Output(f"{vehicle.name}: the vehicle file is valid", tuple(summary), tables, (), (), (),
                   data)
+
+
+def _launcher_text(vehicle: Vehicle, length: str) -> str:
+    lau = vehicle.launcher
+    if lau is None:
+        return "none"
+    where = ", ".join(f"{s.name} x = {s.x:g} {length}" for s in lau.supports)
+    return f"{where} ({lau.release} release)" if len(lau.supports) > 1 else where
 
 
 def _campaign(vehicle: Vehicle) -> Campaign | None:

@@ -73,13 +73,10 @@ def _thrust_applies(vehicle: Vehicle, options: Any = None) -> str | None:
 
 
 def _flight_applies(vehicle: Vehicle, options: FlightOptions) -> str | None:
-    if vehicle.control is None:
-        return ("the vehicle has no [control] table (autopilot and actuator of the "
-                "closed-loop flight model)")
     given = [getattr(options, k) for k in ("time", "velocity", "density")]
     if not vehicle.flight_conditions and None in given:
-        return ("the vehicle has no [[flight_condition]] (time, velocity, density of the "
-                "in-flight analysis)")
+        return ("the vehicle has no [[flight_condition]] and no [trajectory] (time, "
+                "velocity, density of the in-flight analysis)")
     return None
 
 

@@ -62,11 +62,13 @@ def shock_output(res: ShockResult, out: Path) -> Output:
              f"{s.moment_station:g} {u.length}; estimate / exact there: "
              + ", ".join(f"{m} {r:.3f}" for m, r in zip(METHODS, s.moment_ratio)),
              "nose deflection estimate / exact: "
-             + ", ".join(f"{m} {r:.3f}" for m, r in zip(METHODS, s.nose_ratio)))
+             + ", ".join(f"{m} {r:.3f}" for m, r in zip(METHODS, s.nose_ratio)),
+             *res.notes)  # modes left out, a coarse sample rate
     data = {"vehicle": res.vehicle, "configuration": res.configuration.label,
             "units": {"station": u.length, "moment": u.label("moment"),
                       "sd": u.length},
-            "pulse": rec.name, "sample_rate": rec.sample_rate, "zeta": res.options.zeta,
+            "pulse": rec.name, "shape": res.options.shape, "sample_rate": rec.sample_rate,
+            "zeta": res.options.zeta, "notes": list(res.notes),
             "moment_convention": "beams.conventions.MOMENT_CONVENTION",
             "modes": [vars(r) for r in res.mode_rows()],
             "stations": [vars(r) for r in st_rows], "conservatism": s.row()}

@@ -249,8 +249,7 @@ def exact_peaks(modes: Modes, gamma: np.ndarray, record: Any, sample_rate: float
     if not (np.isfinite(ring_down) and ring_down >= 0):
         raise InputError("ring_down", ring_down, "must be >= 0 s")
     rate = float(sample_rate)
-    up = max(1, int(np.ceil(points_per_period * modes.frequency.max() / rate)))
-    fine_rate = rate * up
+    fine_rate = history_rate(modes, rate, points_per_period)
     t_end = (a.size - 1) / rate
     n_fine = int(round((t_end + ring_down) * fine_rate)) + 1
     t = np.arange(n_fine) / fine_rate
@@ -264,6 +263,19 @@ def exact_peaks(modes: Modes, gamma: np.ndarray, record: Any, sample_rate: float
     shape = modes.moment.shape[:2]
     return ExactPeaks(deflection=defl, moment=mom.reshape(shape),
                       time_of_moment=t[when].reshape(shape), sample_rate=fine_rate)
+
+
+def history_rate(modes: Modes, sample_rate: float, points_per_period: int = 100) -> float:
+    """Rate of the exact history (:func:`exact_peaks`): the record's, times the smallest
+    integer that gives ``points_per_period`` samples per period of the highest mode."""
+    up = max(1, int(np.ceil(points_per_period * modes.frequency.max() / sample_rate)))
+    return float(sample_rate) * up
+
+
+def first_ring_down(modes: Modes) -> float:
+    """Ring-down after the record that :func:`conservatism` tries first (s): 3 periods
+    of the lowest mode (doubled there until the free vibration cannot beat the peak)."""
+    return 3.0 / float(modes.frequency.min())
 
 
 def _peak_abs(shapes: np.ndarray, q: np.ndarray, chunk: int = 8192):
@@ -341,7 +353,7 @@ def conservatism(modes: Modes, gamma: np.ndarray, rec: GroundRecord,
     # mode n's amplitude is at most its residual peak (<= SD_n) over e^{-zeta pi} (the
     # envelope a crest sits under), decaying like e^{-zeta w_n t}; the free vibration
     # can no longer beat the peak found once that sum is below it everywhere.
-    ring = 3.0 / float(modes.frequency.min())
+    ring = first_ring_down(modes)
     peaks = np.abs(bounds.modal_moment) * np.exp(np.pi * z_ring(zeta))
     while True:
         exact = exact_peaks(modes, gamma, rec.acceleration, rec.sample_rate, zeta,

@@ -66,6 +66,21 @@ Round-off: the recursion runs in ``lfilter``'s direct form, whose round-off grow
 ``eps / (w h)^2`` when the poles crowd ``z = 1``: ~1e-11 at ``w h = 3e-3`` (5 Hz at
 10 kHz), ~3e-8 at ``w h = 6e-5`` (0.1 Hz at 10 kHz). Below that, resample the record.
 
+Samples per cycle: linear or band-limited
+-----------------------------------------
+Read as linear between samples, a sampled sinusoid of frequency ``f`` at ``f_s`` samples
+per second is the sinusoid convolved with a triangle of one step: its amplitude is
+``sinc^2(f / f_s)`` of the original (``sinc x = sin(pi x) / (pi x)``), 3.3 % low at 10
+samples per cycle, 10 % low at 5.7. That is exact for a record that *is* piecewise
+linear (a ramp, a sawtooth, a square pulse), and a loss for a band-limited record
+(measured, or a smooth pulse sampled coarsely). :func:`srs` warns
+(:class:`UndersampledWarning`) when the record has fewer than
+:data:`MIN_SAMPLES_PER_CYCLE` samples per cycle at the highest spectrum frequency; with
+``band_limited=True`` it first resamples the record by an integer factor to at least
+:data:`BAND_LIMITED_SAMPLES_PER_CYCLE` there (``scipy.signal.resample_poly``, a
+Kaiser-windowed FIR; :func:`band_limited_resample`), as pyyeti's ``srs`` does by default,
+and filters the finer record exactly: ``1 - sinc^2(1/20)`` = 0.8 % at most is left.
+
 Residual peaks
 --------------
 After the record the base acceleration is zero and the oscillator rings down freely from
@@ -96,6 +111,7 @@ True
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -124,6 +140,17 @@ _BATCH = 1 << 18
 # Safeguarded Newton on y' within one step: converges in ~4 iterations (y' is a damped
 # sinusoid over less than half a period); 40 bounds the bisection fall-back (2^-40 h).
 _ITERATIONS = 40
+#: Fewer samples per cycle than this at the highest spectrum frequency: a warning (a
+#: band-limited record's spectrum reads up to 1 - sinc^2(1/10) = 3.3 % low there).
+MIN_SAMPLES_PER_CYCLE = 10
+#: ``band_limited=True`` resamples to at least this many samples per cycle at the highest
+#: frequency: 0.8 % at most left of the piecewise-linear reading (pyyeti's default is 12).
+BAND_LIMITED_SAMPLES_PER_CYCLE = 20
+
+
+class UndersampledWarning(UserWarning):
+    """The record has fewer than :data:`MIN_SAMPLES_PER_CYCLE` samples per cycle at the
+    highest spectrum frequency (see the module docstring)."""
 
 
 @dataclass(frozen=True)
@@ -216,6 +243,7 @@ class ShockSpectrum:
 def srs(
     signal: Any, sample_rate: float, frequencies: Any, Q: float = 10.0,
     kind: str = "absolute_acceleration", zeta: float | None = None,
+    band_limited: bool = False,
 ) -> ShockSpectrum:
     """Shock response spectrum of a base-acceleration history sampled uniformly.
 
@@ -235,6 +263,11 @@ def srs(
         ``"absolute_acceleration"``, ``"relative_displacement"`` or ``"pseudo_velocity"``.
     zeta : float, optional
         Damping ratio, ``0 <= zeta < 1``; replaces ``Q`` when given.
+    band_limited : bool
+        Read the record as band-limited rather than linear between samples: resample it
+        first to :data:`BAND_LIMITED_SAMPLES_PER_CYCLE` samples per cycle at the highest
+        frequency (:func:`band_limited_resample`; see the module docstring). The result's
+        ``sample_rate`` is the resampled record's.
 
     Returns
     -------
@@ -244,6 +277,12 @@ def srs(
     ------
     InputError
         Bad signal, rate, frequencies, damping or kind (before any computation).
+
+    Warns
+    -----
+    UndersampledWarning
+        Fewer than :data:`MIN_SAMPLES_PER_CYCLE` samples per cycle at the highest
+        frequency, and not ``band_limited``.
     """
     if kind not in KINDS:
         raise InputError("kind", kind, f"must be one of {KINDS}")
@@ -251,6 +290,7 @@ def srs(
     rate = _rate(sample_rate)
     freq = _frequencies(frequencies, rate)
     z = _damping(Q, zeta)
+    a, rate = _as_read(a, rate, freq, _flag("band_limited", band_limited))
     base = "relative_displacement" if kind == "pseudo_velocity" else kind
     parts = _peaks(a, rate, freq, z, base)
     if kind == "pseudo_velocity":
@@ -261,6 +301,7 @@ def srs(
 def srs_of_history(
     time: Any, signal: Any, frequencies: Any, Q: float = 10.0,
     kind: str = "absolute_acceleration", zeta: float | None = None,
+    band_limited: bool = False,
 ) -> ShockSpectrum:
     """:func:`srs` of a record given with its sample times, which must be uniformly
     spaced (:func:`fem.transient.uniform_step`: to ``1e-6`` of a step)."""
@@ -268,12 +309,13 @@ def srs_of_history(
     dt = uniform_step(time)
     if np.size(time) != a.size:
         raise InputError("time", np.shape(time), f"must have the signal's length {a.size}")
-    return srs(a, 1.0 / dt, frequencies, Q=Q, kind=kind, zeta=zeta)
+    return srs(a, 1.0 / dt, frequencies, Q=Q, kind=kind, zeta=zeta,
+               band_limited=band_limited)
 
 
 def force_srs(
     force: Any, sample_rate: float, frequencies: Any, Q: float = 10.0,
-    zeta: float | None = None,
+    zeta: float | None = None, band_limited: bool = False,
 ) -> ShockSpectrum:
     """Equivalent-static-force spectrum of a force history.
 
@@ -286,6 +328,7 @@ def force_srs(
     rate = _rate(sample_rate)
     freq = _frequencies(frequencies, rate)
     z = _damping(Q, zeta)
+    F, rate = _as_read(F, rate, freq, _flag("band_limited", band_limited))
     # x'' + ... = F is the relative displacement under a base acceleration a = -F.
     parts = _peaks(-F, rate, freq, z, "relative_displacement")
     parts = tuple((2 * np.pi * freq) ** 2 * p for p in parts)
@@ -313,7 +356,46 @@ def filter_coefficients(
     return _coefficients(solver, c)
 
 
+def band_limited_resample(signal: Any, sample_rate: float, highest_frequency: float
+                          ) -> tuple[np.ndarray, float]:
+    """The record resampled by the smallest integer factor that gives at least
+    :data:`BAND_LIMITED_SAMPLES_PER_CYCLE` samples per cycle at ``highest_frequency``
+    (Hz), and its rate; unchanged when it has them already.
+
+    ``scipy.signal.resample_poly`` (Kaiser-windowed FIR, the signal taken as zero
+    outside the record), trimmed to the record's duration: the last sample stays at
+    ``t_end``. An integer factor keeps every original sample time on the new grid.
+    """
+    a = _signal("signal", signal)
+    rate = _rate(sample_rate)
+    f_top = checks.positive("highest_frequency", highest_frequency)
+    up = int(np.ceil(BAND_LIMITED_SAMPLES_PER_CYCLE * f_top / rate))
+    if up <= 1:
+        return a, rate
+    return sps.resample_poly(a, up, 1)[: (a.size - 1) * up + 1], rate * up
+
+
 # --- the algorithm ------------------------------------------------------------------
+
+
+def _as_read(a: np.ndarray, rate: float, freq: np.ndarray, band_limited: bool
+             ) -> tuple[np.ndarray, float]:
+    """The record as the spectra read it: resampled when ``band_limited``, else as is,
+    with a warning when it is too coarse for a band-limited record."""
+    f_top = float(freq.max())
+    if band_limited:
+        return band_limited_resample(a, rate, f_top)
+    ppc = rate / f_top
+    if ppc < MIN_SAMPLES_PER_CYCLE:
+        loss = 1.0 - np.sinc(1.0 / ppc) ** 2
+        warnings.warn(
+            f"the record has {ppc:.3g} samples per cycle at {f_top:g} Hz, the highest "
+            f"spectrum frequency (fewer than {MIN_SAMPLES_PER_CYCLE}): read as linear "
+            f"between samples, a band-limited record's spectrum there reads up to "
+            f"{loss:.1%} low; sample at >= {MIN_SAMPLES_PER_CYCLE * f_top:g} samples/s "
+            "or pass band_limited=True to resample it", UndersampledWarning,
+            stacklevel=3)
+    return a, rate
 
 
 def _output_vector(kind: str, omega: np.ndarray, zeta: float) -> np.ndarray:
@@ -643,6 +725,12 @@ def _signal(name: str, value: Any) -> np.ndarray:
     return arr
 
 
+def _flag(name: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(name, value, "must be true or false")
+    return bool(value)
+
+
 def _rate(value: Any) -> float:
     return checks.positive("sample_rate", value)
 
@@ -681,5 +769,7 @@ def _damping(Q: Any, zeta: Any) -> float:
     return 0.0 if np.isinf(q) else 1.0 / (2.0 * q)
 
 
-__all__ = ["FORCE_KIND", "KINDS", "ShockSpectrum", "filter_coefficients",
-           "force_srs", "srs", "srs_of_history"]
+__all__ = ["BAND_LIMITED_SAMPLES_PER_CYCLE", "FORCE_KIND", "KINDS",
+           "MIN_SAMPLES_PER_CYCLE", "ShockSpectrum", "UndersampledWarning",
+           "band_limited_resample", "filter_coefficients", "force_srs",
+           "srs", "srs_of_history"]

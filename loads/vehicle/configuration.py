@@ -1,11 +1,20 @@
 """The lateral stick model of a vehicle at one analysis condition.
 
-On the launcher (at lift-off): the first stage's stack with full tanks, the launcher
-springs, and gravity as a fixed-direction axial load. In flight at time ``t``: the stack
-of the stage burning then, the propellant remaining, free-free, and the thrust as a
-follower force at the gimbal. Each tank's liquid is a slosh spring-mass (first mode of
-the flat-bottom cylinder at the current axial acceleration, :mod:`beams.slosh`) plus the
-non-sloshing part as a point mass with its pitch inertia.
+On the launcher (at lift-off): the first stage's stack with full tanks and motors, the
+launcher supports as springs to ground, and gravity as a fixed-direction axial load. In
+flight at time ``t``: the stack flying then (see :meth:`Vehicle.phase`), the propellant
+remaining, free-free, and the thrust as a follower force at the stage's thrust station
+(none while coasting: the modes are then at zero axial acceleration).
+
+Liquid: each tank's liquid is a slosh spring-mass (first mode of the flat-bottom
+cylinder at the current axial acceleration, :mod:`beams.slosh`) plus the non-sloshing
+part, distributed along the wetted length or lumped (``Vehicle.liquid``). While coasting
+the liquid has no restoring acceleration, so no slosh analog: it is modelled frozen at
+its last fill level, with the capped tank's mass, CG and pitch inertia (the slosh masses
+locked), since where it floats in zero g is not known.
+
+Solid motors: each grain is a line mass over its remaining length (mass and rotary
+inertia per length of the hollow cylinder, :meth:`Motor.grain`).
 
 Units: the vehicle's.
 """
@@ -19,13 +28,14 @@ import numpy as np
 
 from beams import StickModel
 from beams.modes import Modes
+from beams.liquid import distributed_liquid
 from beams.slosh import cylindrical_tank_slosh
 from fem import checks
 from fem.errors import InputError
 from loads.options import Config, ModesOptions
 
 if TYPE_CHECKING:
-    from loads.vehicle.model import Stage, Vehicle
+    from loads.vehicle.model import Stage, Tank, Vehicle
 
 CONFIGS: tuple[str, ...] = get_args(Config)
 # A tank holding less than this fraction of its loaded propellant (the last seconds before
@@ -33,6 +43,10 @@ CONFIGS: tuple[str, ...] = get_args(Config)
 # analog's masses would sit a fraction of a millimetre from the bottom station with a
 # spring below the round-off of the assembled stiffness, and its mode carries no load.
 MIN_SLOSH_FILL = 1e-4
+# A slosh mass closer to its tank bottom than this fraction of the tank length is
+# attached at the bottom: the sliver element between would be ill-conditioned (an
+# Euler-Bernoulli beam's eigen-solve fails on it) for a lever arm that carries nothing.
+SLOSH_SNAP = 1e-3
 
 
 @dataclass(frozen=True)
@@ -79,32 +93,39 @@ def configuration(vehicle: Vehicle, config: str = "flight", time: float = 0.0
             raise InputError("launcher", None, "the vehicle has no [launcher] table")
         if time != 0.0:
             raise InputError("time", time, "the launcher configuration is at lift-off (0 s)")
-    stage = vehicle.stage_at(time)
+    phase = vehicle.phase(time)
+    stage = phase.stage
     propellant = vehicle.propellant(time)
-    model, slosh_f = _stick(vehicle, stage.aft_station, propellant,
-                            _acceleration(vehicle, config, stage, propellant))
+    accel = _acceleration(vehicle, config, phase.thrust, stage, propellant)
+    model, slosh_f = _stick(vehicle, stage.aft_station, propellant, accel, time)
     mass = model.mass_properties().mass
     if launcher is not None and config == "launcher":
-        model = model.add_spring(launcher.x, launcher.lateral, launcher.rotational)
+        for sup in launcher.supports:
+            if sup.lateral > 0 or sup.rotational > 0:
+                model = model.add_spring(sup.x, sup.lateral, sup.rotational)
         accel, station, label = vehicle.g, launcher.x, "launcher (lift-off)"
     else:
-        accel, station, label = stage.thrust / mass, stage.gimbal, f"flight t={time:g} s"
+        accel, station = phase.thrust / mass, stage.gimbal
+        label = f"flight t={time:g} s" + ("" if phase.burning else " (coast)")
     return Configuration(label=label, config=config, time=time, model=model,
                          axial_acceleration=accel, thrust_station=station, mass=mass,
                          slosh_frequency=slosh_f)
 
 
-def _acceleration(vehicle: Vehicle, config: str, stage: Stage,
+def _acceleration(vehicle: Vehicle, config: str, thrust: float, stage: Stage,
                   propellant: dict[str, float]) -> float:
-    """Axial acceleration that sets the slosh springs: g on the pad, T/m in flight."""
+    """Axial acceleration that sets the slosh springs: g on the pad, T/m in flight (0
+    while coasting)."""
     if config == "launcher":
         return vehicle.g
-    dry = _stick(vehicle, stage.aft_station, {k: 0.0 for k in propellant}, 1.0)[0]
-    return stage.thrust / (dry.mass_properties().mass + sum(propellant.values()))
+    if thrust == 0.0:
+        return 0.0
+    dry = _stick(vehicle, stage.aft_station, {k: 0.0 for k in propellant}, 0.0, 0.0)[0]
+    return thrust / (dry.mass_properties().mass + sum(propellant.values()))
 
 
-def _stick(vehicle: Vehicle, aft: float, propellant: dict[str, float], accel: float
-           ) -> tuple[StickModel, dict[str, float]]:
+def _stick(vehicle: Vehicle, aft: float, propellant: dict[str, float], accel: float,
+           time: float) -> tuple[StickModel, dict[str, float]]:
     tb = vehicle.table
     keep = np.flatnonzero(tb.stations[1:] <= aft + 1e-12)
     bays = slice(0, keep[-1] + 1)
@@ -120,6 +141,10 @@ def _stick(vehicle: Vehicle, aft: float, propellant: dict[str, float], accel: fl
     for j in vehicle.joints:
         if j.x < aft:
             model = model.add_joint(j.x, j.stiffness)
+    for motor in vehicle.motors:
+        if propellant.get(motor.name, 0.0) > 0.0:
+            fwd, end, mu, rot = motor.grain(vehicle.burn_fraction(motor, time))
+            model = model.add_line_mass(fwd, end, mu, rot, f"{motor.name} grain")
     slosh_f = {}
     for t in vehicle.tanks:
         m_liq = propellant.get(t.name, 0.0)
@@ -129,10 +154,31 @@ def _stick(vehicle: Vehicle, aft: float, propellant: dict[str, float], accel: fl
             model = model.add_mass(t.bottom, m_liq, 0.0, f"{t.name} residual liquid")
             continue
         h = m_liq / (t.density * np.pi * t.radius**2)
-        an = cylindrical_tank_slosh(t.radius, h, t.density, accel)
-        model = model.add_mass(t.bottom - an.fixed_height, an.fixed_mass,
-                               an.fixed_inertia, f"{t.name} fixed liquid")
-        model = model.add_slosh(t.bottom - an.slosh_height[0], an.slosh_mass[0],
-                                an.stiffness[0], t.name)
-        slosh_f[t.name] = float(an.frequency[0])
+        # the analog's masses and heights do not depend on the acceleration (only its
+        # springs do), so while coasting it is built at 1 and locked
+        an = cylindrical_tank_slosh(t.radius, h, t.density, accel if accel > 0 else 1.0)
+        if accel > 0:
+            fixed = (an.fixed_mass, t.bottom - an.fixed_height, an.fixed_inertia)
+            # a shallow fill's slosh mass sits a fraction of a millimetre off the bottom:
+            # there, not a sliver element (its moment arm is below 1e-3 of the tank)
+            h_s = float(an.slosh_height[0])
+            h_s = 0.0 if abs(h_s) < SLOSH_SNAP * (t.bottom - t.top) else h_s
+            model = model.add_slosh(t.bottom - h_s, an.slosh_mass[0], an.stiffness[0],
+                                    t.name)
+            slosh_f[t.name] = float(an.frequency[0])
+        else:
+            fixed = (an.liquid_mass, t.bottom - h / 2, an.liquid_inertia)
+        model = _fixed_liquid(model, vehicle.liquid, t, h, *fixed)
     return model, slosh_f
+
+
+def _fixed_liquid(model: StickModel, how: str, tank: Tank, fill: float, mass: float,
+                  cg: float, inertia: float) -> StickModel:
+    """The tank's non-sloshing liquid (``mass`` with its CG station and pitch inertia
+    about it) on the beam, distributed along the tank or lumped (:mod:`beams.liquid`)."""
+    name = f"{tank.name} fixed liquid"
+    if how == "lumped":
+        return model.add_mass(cg, mass, inertia, name)
+    return distributed_liquid(mass, cg, inertia, bottom=tank.bottom,
+                              surface=tank.bottom - fill, top=tank.top,
+                              name=name).add_to(model)

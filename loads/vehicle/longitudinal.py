@@ -20,6 +20,7 @@ so that both describe one missile:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,11 +50,17 @@ def longitudinal_model(vehicle: Vehicle, damped: bool = True) -> LongitudinalMod
     if launcher is None or launcher.axial <= 0:
         raise InputError("launcher.axial", None if launcher is None else launcher.axial,
                          "the longitudinal model needs the launcher's axial stiffness > 0")
+    axial = [s for s in launcher.supports if s.axial > 0]
+    if len(axial) > 1:
+        raise InputError("[[launcher.support]] axial", [s.axial for s in axial],
+                         "the longitudinal model takes the axial spring at one support: "
+                         "give the axial stiffness on one support only")
     stage = vehicle.stage_at(0.0)
     tb = vehicle.table
     aft = stage.aft_station
     full = vehicle.propellant(0.0)
     tanks = [t for t in vehicle.tanks if full.get(t.name, 0.0) > 0]
+    motor_ends = [x for m in vehicle.motors if m.name in full for x in (m.fwd, m.aft)]
     wet = [(t.bottom - full[t.name] / (t.density * np.pi * t.radius**2), t.bottom) for t in tanks]
 
     for top, bottom in wet:
@@ -63,17 +70,22 @@ def longitudinal_model(vehicle: Vehicle, damped: bool = True) -> LongitudinalMod
                                  f"{bottom:.4g}), which the tank model replaces by one spring")
     length = tb.stations[-1] - tb.stations[0]
     fixed = np.concatenate([tb.stations[tb.stations <= aft], [stage.gimbal, launcher.x]])
-    free = np.array([m.x for m in vehicle.masses if m.x <= aft] + [s for p in wet for s in p])
+    free = np.array([m.x for m in vehicle.masses if m.x <= aft] + [s for p in wet for s in p]
+                    + motor_ends)
     nodes = _merge(fixed, free, MERGE * length)
     wet = [(nodes[_nearest(nodes, top)], nodes[_nearest(nodes, bottom)]) for top, bottom in wet]
     for top, bottom in wet:  # no structural node inside a wetted length
         nodes = nodes[(nodes <= top) | (nodes >= bottom)]
 
+    # solid grains: their mass goes to the nodes like the structure's (the bonded grain's
+    # own axial stiffness is left out: the case carries the load)
+    grains = [(m.fwd, m.aft, m.propellant_mass / m.length) for m in vehicle.motors
+              if m.name in full]
     mass = np.zeros(len(nodes))
     springs: list[tuple[int, int, float, str]] = []
     for i in range(len(nodes) - 1):
         a, b = nodes[i], nodes[i + 1]
-        m_seg, compliance = _segment(tb, a, b)
+        m_seg, compliance = _segment(tb, a, b, grains)
         mass[i] += 0.5 * m_seg
         mass[i + 1] += 0.5 * m_seg
         if not any(np.isclose(a, top) and np.isclose(b, bottom) for top, bottom in wet):
@@ -125,11 +137,14 @@ def longitudinal_model(vehicle: Vehicle, damped: bool = True) -> LongitudinalMod
     return LongitudinalModel(cal.chain, cal, curve)
 
 
-def _segment(tb, a: float, b: float) -> tuple[float, float]:
-    """Mass (kg) and axial compliance (m/N) of the structure between stations a < b."""
+def _segment(tb, a: float, b: float, grains: Sequence[tuple[float, float, float]] = ()
+             ) -> tuple[float, float]:
+    """Mass and axial compliance (length/force) of the structure, and the mass of the
+    ``grains`` (fwd, aft, mass per length), between stations a < b."""
     edges = np.clip(tb.stations, a, b)
     lengths = np.diff(edges)
-    return float(np.sum(tb.rhoA * lengths)), float(np.sum(lengths / tb.EA))
+    grain = sum(mu * max(0.0, min(b, x1) - max(a, x0)) for x0, x1, mu in grains)
+    return float(np.sum(tb.rhoA * lengths)) + grain, float(np.sum(lengths / tb.EA))
 
 
 # Stations closer than this fraction of the vehicle length are one node (3 mm on 30 m):

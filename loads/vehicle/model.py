@@ -139,6 +139,24 @@ class JointItem:
 
 
 @dataclass(frozen=True)
+class Fin:
+    """A set of fins (or any lifting surface) whose normal force acts at station ``x``:
+    ``normal_force_slope`` is ``C_N_alpha`` times its reference area (area per rad), so
+    that the fins carry ``q normal_force_slope alpha`` (from wind-tunnel data, DATCOM or
+    Barrowman's method; linear in the angle of attack). They fly with the stack they are
+    on (dropped with an earlier stage when aft of the flying stack)."""
+
+    name: str
+    x: float
+    normal_force_slope: float
+
+    def __post_init__(self) -> None:
+        _text("name", self.name)
+        checks.finite("x", self.x)
+        checks.positive("normal_force_slope", self.normal_force_slope)
+
+
+@dataclass(frozen=True)
 class Tank:
     """Upright flat-bottom cylindrical tank of ``stage``; the liquid fills from
     ``bottom`` (the aft end, larger x) toward ``top``."""
@@ -172,11 +190,75 @@ class Tank:
         return self.density * np.pi * self.radius**2 * (self.bottom - self.top)
 
 
+NOZZLES = ("gimballed", "fixed")
+BURNS = ("radial", "end")
+LIQUID_MODELS = ("distributed", "lumped")
+RELEASES = ("simultaneous", "sequential")
+DAMPING_MODELS = ("dashpots", "modal")
+
+
+@dataclass(frozen=True)
+class Motor:
+    """Solid-propellant grain of ``stage`` between stations ``fwd`` and ``aft``: a hollow
+    cylinder of ``outer_radius`` with an initial port (bore) of ``port_radius``.
+
+    Its mass is spread over the grain length (no slosh). ``burn`` says how it goes:
+    ``"radial"`` (internal burning: the port grows, the mass per length falls uniformly
+    along the grain and the rotary inertia per length ``mu (R_o^2 + R_i^2) / 4`` with it)
+    or ``"end"`` (end burning, cigarette: the grain shortens from its aft face toward
+    ``fwd`` at a constant cross-section).
+    """
+
+    name: str
+    stage: int
+    fwd: float
+    aft: float
+    propellant_mass: float
+    outer_radius: float
+    port_radius: float = 0.0
+    burn: str = "radial"
+
+    def __post_init__(self) -> None:
+        _text("name", self.name)
+        checks.integer("stage", self.stage)
+        checks.finite("fwd", self.fwd)
+        checks.finite("aft", self.aft)
+        checks.positive("propellant_mass", self.propellant_mass)
+        checks.positive("outer_radius", self.outer_radius)
+        checks.non_negative("port_radius", self.port_radius)
+        checks.choice("burn", self.burn, BURNS)
+        if self.aft <= self.fwd:
+            raise InputError("aft", self.aft, f"must lie aft of fwd ({self.fwd:g})")
+        if self.port_radius >= self.outer_radius:
+            raise InputError("port_radius", self.port_radius,
+                             f"must be smaller than outer_radius ({self.outer_radius:g})")
+
+    @property
+    def length(self) -> float:
+        return self.aft - self.fwd
+
+    def grain(self, fraction: float) -> tuple[float, float, float, float]:
+        """The grain left at ``fraction`` of its propellant (0 to 1): its stations
+        ``(fwd, aft)``, mass per length and pitch rotary inertia per length."""
+        f = float(np.clip(fraction, 0.0, 1.0))
+        mu0 = self.propellant_mass / self.length
+        ro2, ri2 = self.outer_radius**2, self.port_radius**2
+        if self.burn == "end":
+            return self.fwd, self.fwd + f * self.length, mu0, mu0 * (ro2 + ri2) / 4
+        # radial: the burnt area pi (R_i^2 - R_i0^2) grows with the mass burnt
+        ri2_now = ro2 - f * (ro2 - ri2)
+        return self.fwd, self.aft, f * mu0, f * mu0 * (ro2 + ri2_now) / 4
+
+
 @dataclass(frozen=True)
 class Stage:
-    """A stage: it flies with everything forward of ``aft_station`` from ``ignition`` to
-    ``ignition + burn_time`` (s), at constant ``thrust`` applied at the ``gimbal``
-    station; its tanks drain in proportion over the burn."""
+    """A stage: it flies with everything forward of ``aft_station``; it burns from
+    ``ignition`` to ``ignition + burn_time`` (s) at constant ``thrust`` applied at the
+    ``gimbal`` station (the nozzle's thrust station: the gimbal of a ``"gimballed"``
+    nozzle, the throat of a ``"fixed"`` one); its tanks and motors drain in proportion
+    over the burn. It is dropped at ``separation`` (None: at the next stage's ignition;
+    never for the last stage); between burnout and separation it coasts with the stack.
+    """
 
     number: int
     ignition: float
@@ -184,6 +266,8 @@ class Stage:
     thrust: float
     gimbal: float
     aft_station: float
+    nozzle: str = "gimballed"
+    separation: float | None = None
 
     def __post_init__(self) -> None:
         checks.integer("number", self.number, minimum=1)
@@ -192,6 +276,12 @@ class Stage:
         checks.positive("thrust", self.thrust)
         checks.finite("gimbal", self.gimbal)
         checks.finite("aft_station", self.aft_station)
+        checks.choice("nozzle", self.nozzle, NOZZLES)
+        if self.separation is not None:
+            checks.finite("separation", self.separation)
+            if self.separation < self.burnout:
+                raise InputError("separation", self.separation,
+                                 f"must not precede the burnout at {self.burnout:g} s")
         if self.gimbal > self.aft_station:
             raise InputError("gimbal", self.gimbal,
                              f"must lie on the flying stack (aft end {self.aft_station:g})")
@@ -202,37 +292,125 @@ class Stage:
 
 
 @dataclass(frozen=True)
-class Launcher:
-    """Launcher support at station ``x``: ``lateral`` (force/length), ``rotational``
-    (moment/rad) and ``axial`` (force/length, the longitudinal model's K_0; 0 when none)
-    stiffness; ``height`` of that station above the ground (sets the wind profile)."""
+class Phase:
+    """What flies at ``time``: the ``stage`` whose stack it is, whether that stage is
+    burning (``thrust`` > 0) or the stack coasts (``thrust`` = 0)."""
+
+    time: float
+    stage: Stage
+    thrust: float
+
+    @property
+    def burning(self) -> bool:
+        return self.thrust > 0
+
+    @property
+    def kind(self) -> str:
+        return "burn" if self.burning else "coast"
+
+
+@dataclass(frozen=True)
+class Support:
+    """One launcher support at station ``x`` (a rail shoe, a tower arm, a hold-down
+    post): ``lateral`` (force/length), ``rotational`` (moment/rad) and ``axial``
+    (force/length) springs to ground; ``travel``, for a sequential release, the
+    distance the vehicle moves along the launcher before this support lets go (a rail
+    shoe: from its position to the rail's end)."""
 
     x: float
     lateral: float = 0.0
     rotational: float = 0.0
     axial: float = 0.0
-    height: float = 0.0
+    travel: float = 0.0
+    name: str = ""
 
     def __post_init__(self) -> None:
+        _text("name", self.name)
         checks.finite("x", self.x)
-        for name in ("lateral", "rotational", "axial", "height"):
+        for name in ("lateral", "rotational", "axial", "travel"):
             checks.non_negative(name, getattr(self, name))
-        if self.lateral == 0 and self.rotational == 0:
+        if self.lateral == 0 and self.rotational == 0 and self.axial == 0:
+            raise InputError("lateral", 0.0, "a support needs a lateral, rotational or "
+                             "axial stiffness > 0")
+
+
+@dataclass(frozen=True)
+class Launcher:
+    """The launcher: its ``supports`` (at least one; the vehicle needs a lateral
+    restraint), the ``height`` of the aft-most support above the ground (sets the wind
+    profile), and how the supports let go at lift-off: ``"simultaneous"`` (hold-down
+    posts, a tower) or ``"sequential"`` (a rail: each support when the vehicle has
+    moved its ``travel``, the forward shoe first)."""
+
+    supports: tuple[Support, ...]
+    height: float = 0.0
+    release: str = "simultaneous"
+
+    def __post_init__(self) -> None:
+        supports = _items("supports", self.supports, Support)
+        if not supports:
+            raise InputError("supports", (), "a launcher needs at least one support")
+        object.__setattr__(self, "supports", tuple(sorted(supports, key=lambda s: s.x)))
+        checks.non_negative("height", self.height)
+        checks.choice("release", self.release, RELEASES)
+        xs = [s.x for s in self.supports]
+        if len(set(xs)) < len(xs):
+            raise InputError("supports x", xs, "two supports at one station: give one "
+                             "support with the summed springs")
+        if all(s.lateral == 0 and s.rotational == 0 for s in self.supports):
             raise InputError("lateral", 0.0, "a launcher needs a lateral or rotational "
                              "stiffness > 0 (give both for hold-down posts)")
+        if self.release == "sequential" and len(self.supports) < 2:
+            raise InputError("release", self.release, "needs two supports or more")
+
+    @classmethod
+    def single(cls, x: float, lateral: float = 0.0, rotational: float = 0.0,
+               axial: float = 0.0, height: float = 0.0) -> Launcher:
+        """One support at station ``x`` (the format's original ``[launcher]``)."""
+        return cls((Support(x, lateral, rotational, axial, name="support"),), height)
+
+    @property
+    def base(self) -> float:
+        """Station of the aft-most support: the one ``height`` is given at."""
+        return self.supports[-1].x
+
+    @property
+    def x(self) -> float:
+        """Station of the axial reaction: the aft-most support with an axial spring (the
+        aft-most support when none has one)."""
+        axial = [s for s in self.supports if s.axial > 0]
+        return (axial or list(self.supports))[-1].x
+
+    @property
+    def axial(self) -> float:
+        """Axial stiffness of the supports together (force/length)."""
+        return float(sum(s.axial for s in self.supports))
+
+    def release_order(self) -> tuple[tuple[float, tuple[Support, ...]], ...]:
+        """Groups of supports that let go together, in order, with the travel at which
+        each group releases (one group at travel 0 for a simultaneous release)."""
+        if self.release == "simultaneous":
+            return ((0.0, self.supports),)
+        travels = sorted({s.travel for s in self.supports})
+        return tuple((d, tuple(s for s in self.supports if s.travel == d)) for d in travels)
 
 
 @dataclass(frozen=True)
 class Longitudinal:
     """Data of the longitudinal analog: wall material (``E`` as a pressure, Poisson's
-    ``nu``), target modal damping ratios of the first launcher modes, thrust rise time."""
+    ``nu``), target modal damping ratios of the first launcher modes, thrust rise time,
+    and how the ratios are applied: ``"dashpots"`` between neighbouring structural nodes
+    calibrated to them (seed eq 59: a physical damping, which may be unable to give
+    some sets of ratios) or ``"modal"`` (classical modal damping: always exact)."""
 
     E: float
     nu: float
     damping: tuple[float, ...] = ()
     rise_time: float = 1.0
+    damping_model: str = "dashpots"
 
     def __post_init__(self) -> None:
+        checks.choice("damping_model", self.damping_model, DAMPING_MODELS)
         checks.positive("E", self.E)
         nu = checks.finite("nu", self.nu)
         if not 0.0 < nu < 0.5:
@@ -241,6 +419,88 @@ class Longitudinal:
                         for i, z in enumerate(_items("damping", self.damping, (int, float))))
         object.__setattr__(self, "damping", damping)
         checks.positive("rise_time", self.rise_time)
+
+
+@dataclass(frozen=True)
+class TrajectoryInput:
+    """``[trajectory]``: the flight path of the in-flight analyses, either given as a
+    table (``time``, ``velocity``, and ``altitude`` or ``density``, ``mach`` optional)
+    or computed (a planar point-mass ascent from the stages' thrust and propellant: the
+    launch line ``launch_angle`` degrees from the horizontal held until
+    ``pitch_over_time``, a kick of ``pitch_over_angle`` degrees, then a gravity turn
+    (no kick: the launch line is held, a straight climb), with drag ``C_D`` (constant, or a table against Mach) on
+    ``reference_area`` (None: the largest diameter's disc) in the standard atmosphere).
+    """
+
+    time: tuple[float, ...] = ()
+    velocity: tuple[float, ...] = ()
+    altitude: tuple[float, ...] = ()
+    density: tuple[float, ...] = ()
+    mach: tuple[float, ...] = ()
+    launch_angle: float = 90.0
+    pitch_over_time: float | None = None
+    pitch_over_angle: float = 0.0
+    drag_coefficient: float = 0.4
+    drag_mach: tuple[float, ...] = ()
+    drag_cd: tuple[float, ...] = ()
+    reference_area: float | None = None
+    launch_altitude: float = 0.0
+    end_time: float | None = None
+    dt: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("time", "velocity", "altitude", "density", "mach", "drag_mach",
+                     "drag_cd"):
+            object.__setattr__(self, name, tuple(
+                checks.finite(f"{name}[{i}]", v)
+                for i, v in enumerate(_items(name, getattr(self, name), (int, float)))))
+        a = checks.finite("launch_angle", self.launch_angle)
+        if not 0.0 < a <= 90.0:
+            raise InputError("launch_angle", a, "must lie in (0, 90] degrees from the "
+                             "horizontal")
+        p = checks.finite("pitch_over_angle", self.pitch_over_angle)
+        if not 0.0 <= p < a:
+            raise InputError("pitch_over_angle", p, f"must lie in [0, {a:g}) degrees (below "
+                             "the launch angle: the kick must leave the vehicle climbing)")
+        if self.pitch_over_time is not None:
+            checks.positive("pitch_over_time", self.pitch_over_time)
+        if p > 0 and self.pitch_over_time is None:
+            raise InputError("pitch_over_time", MISSING, f"is required with a pitch-over "
+                             f"angle ({p:g} degrees)")
+        checks.non_negative("drag_coefficient", self.drag_coefficient)
+        if len(self.drag_mach) != len(self.drag_cd):
+            raise InputError("drag_cd", len(self.drag_cd), f"needs one value per drag_mach "
+                             f"({len(self.drag_mach)})")
+        if self.drag_mach and np.any(np.diff(self.drag_mach) <= 0):
+            raise InputError("drag_mach", self.drag_mach, "must increase")
+        for i, c in enumerate(self.drag_cd):
+            checks.non_negative(f"drag_cd[{i}]", c)
+        if self.reference_area is not None:
+            checks.positive("reference_area", self.reference_area)
+        checks.finite("launch_altitude", self.launch_altitude)
+        if self.end_time is not None:
+            checks.positive("end_time", self.end_time)
+        if self.dt is not None:
+            checks.positive("dt", self.dt)
+        if self.given:
+            n = len(self.time)
+            if n < 2:
+                raise InputError("time", self.time, "a trajectory table needs two rows or "
+                                 "more")
+            for name in ("velocity", "altitude", "density", "mach"):
+                col = getattr(self, name)
+                if col and len(col) != n:
+                    raise InputError(name, len(col), f"needs one value per time ({n})")
+            if not self.velocity:
+                raise InputError("velocity", (), "a trajectory table needs a velocity column")
+            if not (self.altitude or self.density):
+                raise InputError("altitude", (), "a trajectory table needs an altitude or "
+                                 "a density column")
+
+    @property
+    def given(self) -> bool:
+        """Whether the trajectory is a table (else it is computed)."""
+        return bool(self.time)
 
 
 @dataclass(frozen=True)
@@ -265,11 +525,18 @@ class Vehicle:
     units : the unit system of every number (default SI).
     elements_per_bay : equal Timoshenko elements per bay (attachments add nodes).
     gravity : standard gravity in ``units`` (default: 9.80665 m/s^2 converted).
-    masses, joints, tanks : point masses, rotational joints, propellant tanks.
-    launcher : the launcher support (None: the vehicle has no launcher analyses).
+    masses, joints, tanks : point masses, rotational joints, liquid-propellant tanks.
+    motors : solid-propellant grains.
+    fins : fin sets (aerodynamic normal force at a station, in flight).
+    liquid : how each tank's non-sloshing liquid sits on the beam: ``"distributed"``
+        along its wetted length (seed 001 sec. 2.2: mass and rotary inertia per length
+        giving each tank's liquid the mass, CG and pitch inertia of the capped tank) or
+        ``"lumped"`` (one point mass with that inertia, for comparison).
+    launcher : the launcher and its supports (None: no launcher analyses).
     longitudinal : data of the longitudinal analog (None: no thrust study).
     control : autopilot and actuator (None: no closed-loop flight analysis).
     flight_conditions : points of the trajectory for the in-flight analyses.
+    trajectory : the flight path (a table or a computed ascent); None: none.
     flight_times : s from lift-off, the flight configurations the report shows.
     settings : analysis options read from the file's ``[analysis.<name>]`` tables (one
         instance per analysis named; :meth:`options` gives the defaults for the others).
@@ -286,10 +553,14 @@ class Vehicle:
     masses: tuple[PointItem, ...] = ()
     joints: tuple[JointItem, ...] = ()
     tanks: tuple[Tank, ...] = ()
+    motors: tuple[Motor, ...] = ()
+    fins: tuple[Fin, ...] = ()
+    liquid: str = "distributed"
     launcher: Launcher | None = None
     longitudinal: Longitudinal | None = None
     control: ControlSystem | None = None
     flight_conditions: tuple[FlightCondition, ...] = ()
+    trajectory: TrajectoryInput | None = None
     flight_times: tuple[float, ...] = (0.0,)
     settings: tuple[Options, ...] = ()
     source: Source | None = field(default=None, compare=False, repr=False)
@@ -302,18 +573,19 @@ class Vehicle:
         if not isinstance(self.table, StationTable):
             raise InputError("table", type(self.table).__name__, "must be a StationTable")
         checks.integer("[vehicle] elements_per_bay", self.elements_per_bay, minimum=1)
+        checks.choice("[vehicle] liquid", self.liquid, LIQUID_MODELS)
         g = self.units.gravity if self.gravity is None else self.gravity
         object.__setattr__(self, "gravity", checks.positive("[vehicle] gravity", g))
         for name, kind in (("masses", PointItem), ("joints", JointItem), ("tanks", Tank),
-                           ("stages", Stage), ("flight_conditions", FlightCondition),
-                           ("settings", Options)):
+                           ("motors", Motor), ("fins", Fin), ("stages", Stage),
+                           ("flight_conditions", FlightCondition), ("settings", Options)):
             object.__setattr__(self, name, _items(name, getattr(self, name), kind))
         object.__setattr__(self, "stages", tuple(sorted(self.stages, key=lambda s: s.ignition)))
         times = _items("[analysis] flight_times", self.flight_times, (int, float))
         object.__setattr__(self, "flight_times", tuple(
             checks.non_negative(f"[analysis] flight_times[{i}]", t) for i, t in enumerate(times)))
         for name, part in (("launcher", Launcher), ("longitudinal", Longitudinal),
-                           ("control", ControlSystem)):
+                           ("control", ControlSystem), ("trajectory", TrajectoryInput)):
             val = getattr(self, name)
             if val is not None and not isinstance(val, part):
                 raise InputError(name, type(val).__name__, f"must be a {part.__name__} or None")
@@ -321,28 +593,44 @@ class Vehicle:
 
     # --- the flight sequence -------------------------------------------------------
 
-    def stage_at(self, time: float) -> Stage:
-        """The stage burning at ``time`` (s from lift-off)."""
+    def separation(self, stage: Stage) -> float:
+        """When ``stage`` is dropped (s): its ``separation``, else the next stage's
+        ignition; inf for the last stage."""
+        i = self.stages.index(stage)
+        if stage.separation is not None:
+            return stage.separation
+        return self.stages[i + 1].ignition if i + 1 < len(self.stages) else np.inf
+
+    def phase(self, time: float) -> Phase:
+        """What flies at ``time`` (s from lift-off): the stack of the last stage not yet
+        separated, burning or coasting."""
+        time = checks.non_negative("time", time)
+        stage = self.stages[-1]
         for s in self.stages:
-            if s.ignition <= time <= s.burnout:
-                return s
-        spans = ", ".join(f"stage {s.number}: {s.ignition:g}-{s.burnout:g} s"
-                          for s in self.stages)
-        raise InputError("time", time, f"no stage is burning then ({spans})")
+            if time < self.separation(s):
+                stage = s
+                break
+        burning = stage.ignition <= time <= stage.burnout
+        return Phase(time, stage, stage.thrust if burning else 0.0)
+
+    def stage_at(self, time: float) -> Stage:
+        """The stage whose stack flies at ``time`` (burning or coasting; see
+        :meth:`phase`)."""
+        return self.phase(time).stage
+
+    def burn_fraction(self, item: Tank | Motor, time: float) -> float:
+        """Fraction of ``item``'s propellant left at ``time``: 1 before its stage's
+        ignition, falling linearly to 0 at its burnout."""
+        stage = next(s for s in self.stages if s.number == item.stage)
+        return float(np.clip(1.0 - (time - stage.ignition) / stage.burn_time, 0.0, 1.0))
 
     def propellant(self, time: float) -> dict[str, float]:
-        """Propellant mass in each tank of the flying stack at ``time``."""
-        stage = self.stage_at(time)
-        left = {}
-        for t in self.tanks:
-            if t.bottom > stage.aft_station:
-                continue  # dropped with an earlier stage
-            if t.stage == stage.number:
-                frac = 1.0 - (time - stage.ignition) / stage.burn_time
-                left[t.name] = t.propellant_mass * max(frac, 0.0)
-            else:
-                left[t.name] = t.propellant_mass
-        return left
+        """Propellant mass in each tank and motor of the flying stack at ``time``, by
+        name (those dropped with an earlier stage are absent)."""
+        aft = self.stage_at(time).aft_station
+        return {p.name: p.propellant_mass * self.burn_fraction(p, time)
+                for p in (*self.tanks, *self.motors)
+                if (p.bottom if isinstance(p, Tank) else p.aft) <= aft + 1e-12}
 
     def configuration(self, config: str = "flight", time: float = 0.0) -> Configuration:
         """The stick model and axial condition on the ``"launcher"`` (lift-off, gravity,
@@ -442,6 +730,8 @@ def _check_assembly(v: Vehicle) -> None:
     x0, x1 = float(st[0]), float(st[-1])
     for i, m in enumerate(v.masses):
         _on(f"{item_label('mass', i, m.name)} x", m.x, x0, x1)
+    for i, f in enumerate(v.fins):
+        _on(f"{item_label('fin', i, f.name)} x", f.x, x0, x1)
     for i, j in enumerate(v.joints):
         if not x0 < j.x < x1:
             raise InputError(f"{item_label('joint', i, j.name)} x", j.x,
@@ -462,6 +752,10 @@ def _check_assembly(v: Vehicle) -> None:
             if s.ignition < prev.burnout:
                 raise InputError(f"{where} ignition", s.ignition, f"must follow the "
                                  f"burnout of stage {prev.number} at {prev.burnout:g} s")
+            if prev.separation is not None and prev.separation > s.ignition:
+                raise InputError(f"{item_label('stage', i - 1, f'stage {prev.number}')} "
+                                 "separation", prev.separation, f"must not follow the "
+                                 f"ignition of stage {s.number} at {s.ignition:g} s")
             if not s.aft_station < prev.aft_station:
                 raise InputError(f"{where} aft_station", s.aft_station,
                                  f"must lie forward of stage {prev.number}'s "
@@ -472,44 +766,54 @@ def _check_assembly(v: Vehicle) -> None:
         raise InputError(f"{item_label('stage', 0, f'stage {first.number}')} aft_station",
                          first.aft_station, f"must be the aft end of the station table "
                          f"({x1:g}): bays aft of it would belong to no stage")
-    tank_stages = set(numbers)
-    names = [t.name for t in v.tanks]
+    if v.stages[-1].separation is not None:
+        last = v.stages[-1]
+        raise InputError(f"{item_label('stage', len(v.stages) - 1, f'stage {last.number}')}"
+                         " separation", last.separation, "the last stage is never dropped "
+                         "(leave separation out)")
+    names = [p.name for p in (*v.tanks, *v.motors)]
     spans = []
-    for i, t in enumerate(v.tanks):
-        where = item_label("tank", i, t.name)
-        _on(f"{where} top", t.top, x0, x1)
-        _on(f"{where} bottom", t.bottom, x0, x1)
-        if names.count(t.name) > 1:
-            raise InputError(f"{where} name", t.name, "is the name of another tank (the "
-                             "propellant is tracked by tank name)")
-        if t.stage not in tank_stages:
-            raise InputError(f"{where} stage", t.stage, "names no [[stage]] (stages: "
-                             + ", ".join(map(str, numbers)) + ")")
-        own = next(s for s in v.stages if s.number == t.stage)
-        if t.bottom > own.aft_station + 1e-9 * (x1 - x0):
-            raise InputError(f"{where} bottom", t.bottom, f"lies aft of its stage's aft "
-                             f"station {own.aft_station:g}")
-        spans.append((t.top, t.bottom, where))
+    parts: tuple[tuple[str, tuple[Tank | Motor, ...]], ...] = (("tank", v.tanks),
+                                                               ("motor", v.motors))
+    for kind, items in parts:
+        for i, t in enumerate(items):
+            where = item_label(kind, i, t.name)
+            fwd, aft = (t.top, t.bottom) if isinstance(t, Tank) else (t.fwd, t.aft)
+            ends = ("top", "bottom") if isinstance(t, Tank) else ("fwd", "aft")
+            _on(f"{where} {ends[0]}", fwd, x0, x1)
+            _on(f"{where} {ends[1]}", aft, x0, x1)
+            if names.count(t.name) > 1:
+                raise InputError(f"{where} name", t.name, "is the name of another tank or "
+                                 "motor (the propellant is tracked by name)")
+            if t.stage not in numbers:
+                raise InputError(f"{where} stage", t.stage, "names no [[stage]] (stages: "
+                                 + ", ".join(map(str, numbers)) + ")")
+            own = next(s for s in v.stages if s.number == t.stage)
+            if aft > own.aft_station + 1e-9 * (x1 - x0):
+                raise InputError(f"{where} {ends[1]}", aft, f"lies aft of its stage's aft "
+                                 f"station {own.aft_station:g}")
+            spans.append((fwd, aft, where, ends))
     spans.sort()
-    for (_, a1, wa), (b0, _, wb) in zip(spans, spans[1:]):
+    for (_, a1, wa, _), (b0, _, wb, eb) in zip(spans, spans[1:]):
         if b0 < a1:
-            raise InputError(f"{wb} top", b0, f"overlaps {wa} (bottom {a1:g})")
+            raise InputError(f"{wb} {eb[0]}", b0, f"overlaps {wa} (aft end {a1:g})")
     if v.launcher is not None:
-        _on("[launcher] x", v.launcher.x, x0, x1)
+        for i, sup in enumerate(v.launcher.supports):
+            _on(f"[[launcher.support]] #{i + 1} x" if len(v.launcher.supports) > 1
+                else "[launcher] x", sup.x, x0, x1)
+        first = v.stages[0]
+        if first.ignition != 0.0:
+            raise InputError(f"{item_label('stage', 0, f'stage {first.number}')} ignition",
+                             first.ignition, "must be 0 for a vehicle on a launcher: lift-off "
+                             "is at the first ignition")
     for i, time in enumerate(v.flight_times):
-        try:
-            v.stage_at(time)
-        except InputError as err:
-            raise InputError(f"[analysis] flight_times[{i}]", time, err.expected) from None
+        checks.non_negative(f"[analysis] flight_times[{i}]", time)
     cnames = [c.name for c in v.flight_conditions]
     for i, c in enumerate(v.flight_conditions):
         where = item_label("flight_condition", i, c.name)
         if c.name and cnames.count(c.name) > 1:
             raise InputError(f"{where} name", c.name, "is used by two flight conditions")
-        try:
-            stage = v.stage_at(c.time)
-        except InputError as err:
-            raise InputError(f"{where} time", c.time, err.expected) from None
+        stage = v.stage_at(c.time)
         if v.control is not None and v.control.gyro_station > stage.aft_station:
             raise InputError("[control] gyro_station", v.control.gyro_station,
                              f"lies aft of the stack flying at {where} (stage "

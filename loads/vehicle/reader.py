@@ -19,20 +19,24 @@ from typing import Any, TypeVar
 import numpy as np
 
 from fem.errors import MISSING, InputError
-from loads.environment.flight_condition import FlightCondition
 from loads.options import Options, did_you_mean, nearest, options_class
 from loads.units import unit_system
 from loads.vehicle import schema
 from loads.vehicle.control import Actuator, ControlSystem
+from loads.vehicle.flight_path import ConditionInput, with_conditions
 from loads.vehicle.model import (
+    Fin,
     JointItem,
     Launcher,
     Longitudinal,
+    Motor,
     PointItem,
     Source,
     Stage,
     StationTable,
+    Support,
     Tank,
+    TrajectoryInput,
     Vehicle,
     item_label,
 )
@@ -79,10 +83,7 @@ def load_vehicle(path: str | Path) -> Vehicle:
             out.append(r.build(item_label(key, i, label), make, **kw))
         return tuple(out)
 
-    launcher = None
-    if "launcher" in doc:
-        launcher = r.build("[launcher]", Launcher,
-                           **r.keys(doc["launcher"], schema.LAUNCHER, "[launcher]"))
+    launcher = None if "launcher" not in doc else _launcher(r, doc["launcher"])
     longitudinal = None
     if "longitudinal" in doc:
         kw = r.keys(doc["longitudinal"], schema.LONGITUDINAL, "[longitudinal]")
@@ -95,19 +96,24 @@ def load_vehicle(path: str | Path) -> Vehicle:
     masses = items("mass", schema.MASS, PointItem)
     joints = items("joint", schema.JOINT, JointItem)
     tanks = items("tank", schema.TANK, Tank)
-    conditions = items("flight_condition", schema.FLIGHT_CONDITION, FlightCondition)
+    motors = items("motor", schema.MOTOR, Motor)
+    fins = items("fin", schema.FIN, Fin)
+    conditions = items("flight_condition", schema.FLIGHT_CONDITION, ConditionInput)
     control = _control(r, doc.get("control"))
+    trajectory = None if "trajectory" not in doc else _trajectory(r, path, doc["trajectory"])
     try:
         vehicle = Vehicle(
             name=head["name"] or path.stem, table=table, units=units, stages=stages,
             elements_per_bay=head["elements_per_bay"], gravity=head["gravity"],
-            masses=masses, joints=joints, tanks=tanks, launcher=launcher,
-            longitudinal=longitudinal, control=control, flight_conditions=conditions,
-            flight_times=tuple(analysis["flight_times"]), settings=settings,
-            source=Source(path, text, csv_path, csv_text))
+            liquid=head["liquid"], masses=masses, joints=joints, tanks=tanks, motors=motors,
+            fins=fins,
+            launcher=launcher, longitudinal=longitudinal, control=control,
+            trajectory=trajectory, flight_times=tuple(analysis["flight_times"]),
+            settings=settings, source=Source(path, text, csv_path, csv_text))
+        # conditions last: those taken from the trajectory need the vehicle built
+        return with_conditions(vehicle, conditions)
     except InputError as err:
         raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
-    return vehicle
 
 
 def _options(name: str) -> Callable[..., Options]:
@@ -123,6 +129,76 @@ def _options(name: str) -> Callable[..., Options]:
             raise InputError(key, err.value, err.expected) from None
 
     return make
+
+
+def _launcher(r: _Reader, raw: dict) -> Launcher:
+    kw = r.keys(raw, schema.LAUNCHER, "[launcher]")
+    given = [k for k in ("x", "lateral", "rotational", "axial") if k in raw]
+    rows = kw.pop("support", None)
+    common = {"height": kw["height"], "release": kw["release"]}
+    if rows is None:
+        if kw["x"] is None:
+            raise InputError(f"{r.file} [launcher] x", MISSING, "is required (or give "
+                             "[[launcher.support]] tables)")
+        sup = r.build("[launcher]", Support, kw["x"], kw["lateral"], kw["rotational"],
+                      kw["axial"], name="support")
+        return r.build("[launcher]", Launcher, (sup,), **common)
+    if given:
+        raise InputError(f"{r.file} [launcher] {given[0]}", raw[given[0]], "give the "
+                         "springs in each [[launcher.support]], not in [launcher]")
+    sups = []
+    for i, row in enumerate(rows):
+        where = f"[[launcher.support]] #{i + 1}"
+        kws = r.keys(row, schema.SUPPORT, where)
+        kws["name"] = kws["name"] or f"support {i + 1}"
+        sups.append(r.build(where, Support, **kws))
+    return r.build("[launcher]", Launcher, tuple(sups), **common)
+
+
+def _trajectory(r: _Reader, path: Path, raw: dict) -> TrajectoryInput:
+    kw = r.keys(raw, schema.TRAJECTORY, "[trajectory]")
+    file = kw.pop("file")
+    for k in ("drag_mach", "drag_cd"):
+        kw[k] = tuple(kw[k])
+    if file is not None:
+        computed = [k for k in raw if k != "file"]
+        if computed:
+            raise InputError(f"{r.file} [trajectory] {computed[0]}", raw[computed[0]],
+                             "applies to a computed trajectory, not to one read from file")
+        kw = read_trajectory_table(path.parent / file)
+    return r.build("[trajectory]", TrajectoryInput, **kw)
+
+
+TRAJECTORY_COLUMNS = ("time", "velocity", "altitude", "density", "mach")
+
+
+def read_trajectory_table(path: Path) -> dict[str, tuple[float, ...]]:
+    """The columns of a trajectory CSV (``time``, ``velocity``, and ``altitude`` or
+    ``density``; ``mach`` optional), checked like the station table."""
+    text = _read_text(path, "[trajectory] file")
+    lines = [(n, ln) for n, ln in enumerate(text.splitlines(), start=1)
+             if ln.strip() and not ln.lstrip().startswith("#")]
+    rows = list(csv.reader([ln for _, ln in lines]))
+    header = [h.strip() for h in rows[0]]
+    for h in header:
+        if header.count(h) > 1:
+            raise InputError(f"{path.name} line {lines[0][0]} column", h, "is given twice")
+        if h not in TRAJECTORY_COLUMNS:
+            raise InputError(f"{path.name} line {lines[0][0]} column", h,
+                             "unknown" + did_you_mean(h, TRAJECTORY_COLUMNS))
+    cols: dict[str, list[float]] = {h: [] for h in header}
+    for (line_no, _), row in zip(lines[1:], rows[1:]):
+        if len(row) != len(header):
+            raise InputError(f"{path.name} line {line_no}", f"{len(row)} fields",
+                             f"needs {len(header)}, one per column of the header")
+        for h, cell in zip(header, row):
+            v = _csv_number(path.name, line_no, h, cell.strip())
+            if h == "time" and cols[h] and v <= cols[h][-1]:
+                raise InputError(f"{path.name} line {line_no} time", v, "must increase")
+            if h != "time" and h != "altitude" and v <= 0:
+                raise InputError(f"{path.name} line {line_no} {h}", v, "must be > 0")
+            cols[h].append(v)
+    return {h: tuple(v) for h, v in cols.items()}
 
 
 def _control(r: _Reader, raw: dict | None) -> ControlSystem | None:
@@ -272,6 +348,13 @@ class _Reader:
         valid = spec.key_names + tuple(subs)
         out: dict[str, Any] = {}
         for key, value in raw.items():
+            if key in subs and subs[key].array:
+                if not (isinstance(value, list) and all(isinstance(v, dict) for v in value)):
+                    raise InputError(f"{self.file} {where} {key}", _brief(value),
+                                     f"must be an array of tables, written "
+                                     f"[[{spec.name}.{key}]]")
+                out[key] = value
+                continue
             if key in subs:
                 if not isinstance(value, dict):
                     raise InputError(f"{self.file} {where} {key}", _brief(value),

@@ -16,6 +16,13 @@ from typing import Any, Literal
 from loads.options import ANALYSIS_OPTIONS, Options
 from loads.units import UNIT_SYSTEMS, unit_system
 from loads.vehicle.control import SWIVEL_EQUATIONS
+from loads.vehicle.model import (
+    BURNS,
+    DAMPING_MODELS,
+    LIQUID_MODELS,
+    NOZZLES,
+    RELEASES,
+)
 
 FORMAT_VERSION = 1
 
@@ -108,6 +115,8 @@ VEHICLE = Table("vehicle", False, (
         "(attachments add nodes)"),
     Key("gravity", "number", "acceleration", Described("9.80665 m/s^2 in the file's units"),
         "standard gravity: the axial acceleration on the pad"),
+    Key("liquid", "text", None, "distributed", "non-sloshing liquid of each tank along its "
+        "wetted length (seed 001 sec. 2.2) or as one point mass", LIQUID_MODELS),
 ), "what the vehicle is, its units and its station table", required=True)
 
 MASS = Table("mass", True, (
@@ -116,6 +125,13 @@ MASS = Table("mass", True, (
     Key("mass", "number", "mass", REQUIRED, "> 0"),
     Key("inertia", "number", "inertia", 0.0, "pitch inertia about its own CG, >= 0"),
 ), "point masses: equipment, engines, payload")
+
+FIN = Table("fin", True, (
+    Key("name", "text", None, Described("fin N"), "label"),
+    Key("x", "number", "length", REQUIRED, "station of the fin set's centre of pressure"),
+    Key("normal_force_slope", "number", "area", REQUIRED, "C_N_alpha times its reference "
+        "area, per rad: normal force / (q alpha)"),
+), "fin sets: a normal force at a station in flight (fin-stabilized vehicles)")
 
 JOINT = Table("joint", True, (
     Key("name", "text", None, Described("joint N"), "label"),
@@ -132,7 +148,19 @@ TANK = Table("tank", True, (
     Key("density", "number", "density", REQUIRED, "liquid density, > 0"),
     Key("propellant_mass", "number", "mass", REQUIRED, "loaded liquid, at most the "
         "capacity"),
-), "propellant tanks: upright flat-bottom cylinders")
+), "liquid-propellant tanks: upright flat-bottom cylinders")
+
+MOTOR = Table("motor", True, (
+    Key("name", "text", None, Described("motor N"), "label"),
+    Key("stage", "integer", None, REQUIRED, "number of the [[stage]] that burns it"),
+    Key("fwd", "number", "length", REQUIRED, "forward end of the grain"),
+    Key("aft", "number", "length", REQUIRED, "aft end of the grain"),
+    Key("propellant_mass", "number", "mass", REQUIRED, "loaded grain, > 0"),
+    Key("outer_radius", "number", "length", REQUIRED, "grain outer radius (case inner)"),
+    Key("port_radius", "number", "length", 0.0, "initial bore radius, < outer_radius"),
+    Key("burn", "text", None, "radial", "internal burning (the port grows along the whole "
+        "grain) or end burning (the grain shortens toward fwd)", BURNS),
+), "solid-propellant grains: mass spread over the grain, no slosh")
 
 STAGE = Table("stage", True, (
     Key("number", "integer", None, REQUIRED, "stage number, unique"),
@@ -142,24 +170,48 @@ STAGE = Table("stage", True, (
     Key("gimbal", "number", "length", REQUIRED, "thrust station"),
     Key("aft_station", "number", "length", REQUIRED, "aft end of the stack this stage "
         "flies (a station of the table; the first stage's is the table's aft end)"),
+    Key("nozzle", "text", None, "gimballed", "a gimballed (thrust-vector control) or a "
+        "fixed nozzle", NOZZLES),
+    Key("separation", "number", "time", Described("the next stage's ignition"), "s from "
+        "lift-off when the stage is dropped (coasting with the stack after burnout until "
+        "then); not for the last stage"),
 ), "stages, in any order (sorted by ignition)", required=True)
 
-LAUNCHER = Table("launcher", False, (
+SUPPORT = Table("launcher.support", True, (
+    Key("name", "text", None, Described("support N"), "label, e.g. \"forward shoe\""),
     Key("x", "number", "length", REQUIRED, "support station"),
     Key("lateral", "number", "stiffness", 0.0, "lateral spring to ground"),
     Key("rotational", "number", "rotational_stiffness", 0.0, "rotational spring to "
         "ground"),
-    Key("axial", "number", "stiffness", 0.0, "axial spring K_0 (longitudinal model)"),
-    Key("height", "number", "length", 0.0, "height of the support above the ground "
-        "(wind profile)"),
-), "the launcher support: springs to ground at one station")
+    Key("axial", "number", "stiffness", 0.0, "axial spring (longitudinal model)"),
+    Key("travel", "number", "length", 0.0, "sequential release: vehicle travel along the "
+        "launcher before this support lets go (a rail shoe: to the rail's end)"),
+), "launcher supports (rail shoes, tower arms, hold-down posts); instead of the "
+   "single-support keys x, lateral, rotational, axial")
 
+LAUNCHER = Table("launcher", False, (
+    Key("x", "number", "length", Described("required without [[launcher.support]]"),
+        "station of a single support"),
+    Key("lateral", "number", "stiffness", 0.0, "single support: lateral spring to ground"),
+    Key("rotational", "number", "rotational_stiffness", 0.0, "single support: rotational "
+        "spring to ground"),
+    Key("axial", "number", "stiffness", 0.0, "single support: axial spring K_0 "
+        "(longitudinal model)"),
+    Key("height", "number", "length", 0.0, "height of the aft-most support above the "
+        "ground (wind profile)"),
+    Key("release", "text", None, "simultaneous", "supports let go together, or each at its "
+        "travel (a rail: the forward shoe first)", RELEASES),
+), "the launcher: springs to ground at one station, or at each [[launcher.support]]",
+   subtables=(SUPPORT,))
 LONGITUDINAL = Table("longitudinal", False, (
     Key("E", "number", "pressure", REQUIRED, "Young's modulus of the tank walls"),
     Key("nu", "number", None, REQUIRED, "Poisson's ratio, in (0, 0.5)"),
     Key("damping", "numbers", None, [], "target modal damping ratios of the first "
         "launcher modes (dashpot calibration)"),
     Key("rise_time", "number", "time", 1.0, "raised-cosine thrust build-up"),
+    Key("damping_model", "text", None, "dashpots", "dashpots calibrated to the ratios "
+        "(physical, may fail to reach some sets) or classical modal damping (exact)",
+        DAMPING_MODELS),
 ), "data of the longitudinal spring-mass analog (thrust build-up)")
 
 ACTUATOR = Table("control.actuator", False, (
@@ -195,11 +247,35 @@ CONTROL = Table("control", False, (
 
 FLIGHT_CONDITION = Table("flight_condition", True, (
     Key("name", "text", None, Described("condition N"), "label, e.g. \"max q\""),
-    Key("time", "number", "time", REQUIRED, "s from lift-off, inside a burn"),
-    Key("velocity", "number", "velocity", REQUIRED, "> 0"),
-    Key("density", "number", "density", REQUIRED, "air density, > 0"),
-), "points of the trajectory for the in-flight analyses (the first is their default)")
+    Key("time", "number", "time", Described("required unless at is given"),
+        "s from lift-off"),
+    Key("at", "text", None, Described("none"), "a trajectory event instead of a time: "
+        "the maximum dynamic pressure of [trajectory]", ("max q",)),
+    Key("velocity", "number", "velocity", Described("from [trajectory]"), "> 0"),
+    Key("density", "number", "density", Described("from [trajectory]"), "air density, > 0"),
+), "points of the trajectory for the in-flight analyses (the first is their default; "
+   "none: maximum dynamic pressure of [trajectory])")
 
+TRAJECTORY = Table("trajectory", False, (
+    Key("file", "text", None, Described("none: computed"), "trajectory CSV, relative to "
+        "this file: columns time, velocity, and altitude or density, mach optional"),
+    Key("launch_angle", "number", None, 90.0, "computed: degrees from the horizontal"),
+    Key("pitch_over_time", "number", "time", Described("required with a kick"),
+        "computed: end of the rise along the launch line"),
+    Key("pitch_over_angle", "number", None, 0.0, "computed: kick in degrees, then a "
+        "gravity turn (0: the launch line is held)"),
+    Key("drag_coefficient", "number", None, 0.4, "computed: C_D on reference_area (when "
+        "no Mach table)"),
+    Key("drag_mach", "numbers", None, [], "computed: Mach numbers of a C_D table"),
+    Key("drag_cd", "numbers", None, [], "computed: C_D at each drag_mach"),
+    Key("reference_area", "number", "area", Described("the largest diameter's disc"),
+        "computed: drag reference area"),
+    Key("launch_altitude", "number", "length", 0.0, "computed: altitude of the pad"),
+    Key("end_time", "number", "time", Described("last burnout + 10 %"), "computed: "
+        "integrated until then (or impact)"),
+    Key("dt", "number", "time", Described("0.1 s"), "computed: output interval"),
+), "the flight path: a table, or a planar point-mass ascent in the 1976 standard "
+   "atmosphere")
 ANALYSIS = Table("analysis", False, (
     Key("flight_times", "numbers", "time", [0.0], "flight configurations the report "
         "shows modes of"),
@@ -207,8 +283,8 @@ ANALYSIS = Table("analysis", False, (
     subtables=tuple(options_table(c) for c in ANALYSIS_OPTIONS.values()))
 
 #: Tables a vehicle file may hold, in the order the reference lists them.
-TABLES: tuple[Table, ...] = (VEHICLE, MASS, JOINT, TANK, STAGE, LAUNCHER, LONGITUDINAL,
-                             CONTROL, FLIGHT_CONDITION, ANALYSIS)
+TABLES: tuple[Table, ...] = (VEHICLE, MASS, JOINT, TANK, MOTOR, FIN, STAGE, LAUNCHER,
+                             LONGITUDINAL, CONTROL, FLIGHT_CONDITION, TRAJECTORY, ANALYSIS)
 #: Tables of a campaign declared in the vehicle file, read by :mod:`loads.campaign`.
 CAMPAIGN_TABLES = ("campaign", "case", "grid")
 

@@ -6,6 +6,7 @@ None, so that running the cases writes no file."""
 
 from validation.cases import (
     axial_loads,
+    distributed_liquid,
     flight_dynamics,
     ground_winds,
     launch_in_wind,
@@ -28,6 +29,7 @@ CASES = [
     nike_tomahawk,
     seed_fig4_effects,
     seed_fig3_flight_modes,
+    distributed_liquid,
     longitudinal,
     mode_acceleration,
     launch_in_wind,

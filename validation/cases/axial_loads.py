@@ -39,7 +39,7 @@ def critical_gravity(n: int) -> float:
     K_e x = g (-K_G(g = 1)) x, -K_G positive semi-definite under compression."""
     m = column(n)
     asm = assemble_model(m)
-    kg = axial_state(asm, m.rhoA[asm.mesh.bay], 1.0, L, follower=False).stiffness
+    kg = axial_state(asm, asm.rhoA, 1.0, L, follower=False).stiffness
     free = asm.supports.free_dofs(asm.n_dof)
     sol = eigensolve(asm.stiffness[free][:, free], -kg[free][:, free], 1)
     return float(sol.eigenvalues[0])
@@ -67,7 +67,7 @@ def symmetric_approximation(tau: float, n: int) -> tuple[int, float, float]:
     m = free_beam(n)
     asm = assemble_model(m, (L,))
     a = tau * EI / L**2 / (RHOA * L)
-    K = (asm.stiffness + axial_state(asm, m.rhoA[asm.mesh.bay], a, L, False).stiffness).toarray()
+    K = (asm.stiffness + axial_state(asm, asm.rhoA, a, L, False).stiffness).toarray()
     M = asm.mass.toarray()
     Q, _ = np.linalg.qr(M @ asm.rigid_body[:, :1], mode="complete")
     Z = Q[:, 1:]

@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 from loads.environment.gusts import discrete_gust
 from loads.environment.spectra import GustSpectrum
 from loads.flight.actuator import RateDamping
-from loads.flight.model import FlightModel, flight_model
+from loads.flight.model import FlightModel, build, flight_model
 from loads.flight.response import gust_response, limit_cycle, random_gust_loads
 from loads.flight.stability import stability
 from loads.vehicle import Vehicle, default_vehicle
@@ -31,6 +31,9 @@ TURBULENCE = GustSpectrum("dryden", sigma=3.0, scale_length=533.4)
 LC_ACTUATOR = dict(loop_gain=15.0, stiffness=8.0e6, fluid_volume=4.0e-3)
 LC_DAMPING = 9.0e4
 LC_RECOVERY = 0.2
+#: Fin-stabilized variant of the open-loop check: last bay flared to this diameter (m),
+#: and the factor the elastic modes are stiffened by (slosh springs by its 1.5 power).
+FLARE_DIAMETER, STIFFEN = 6.0, 1e4
 #: Stations of the moment table (m): equipment bay, separation plane, gyro, stage-1
 #: intertank, stage-1 LOX tank.
 STATIONS = (4.25, 11.0, 15.0, 19.5, 25.0)
@@ -42,7 +45,7 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
     tab = stability(fm)
     gust = _gust(fm)
     rnd = random_gust_loads(fm, TURBULENCE)
-    checks = [_rigid_check(fm), Check(
+    checks = [_rigid_check(fm), _open_loop_check(vehicle), Check(
         "closed loop stable: min over poles of -Re s (1/s)",
         float(-max(p.s.real for p in tab.poles)), 0.0, 0.0,
         "every closed-loop pole in the left half-plane", kind="min")]
@@ -72,11 +75,13 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
                      f"mode at {lc.first_bending_hz:.2f} Hz; engine-rate amplitude "
                      f"{lc.rate_amplitude:.4f} rad/s (negative equivalent damping between "
                      f"{lc.describing_band[0]:.4f} and {lc.describing_band[1]:.4f} rad/s).")
+    ctl = vehicle.control
+    assert ctl is not None  # the default vehicle has its [control]
     text = f"""
 The coupled linear model of `loads.flight` (rigid pitch and drift, 4 slosh and 6 bending
 modes with the engine clamped, swiveling engines with eq 23, hydraulic servo with valve
-lag and oil compressibility, gyros at x = {fm.control.gyro_station:g} m, K_theta =
-{fm.control.attitude_gain:g}, K_R = {fm.control.rate_gain:g} s, second-order low-pass
+lag and oil compressibility, gyros at x = {ctl.gyro_station:g} m, K_theta =
+{ctl.attitude_gain:g}, K_R = {ctl.rate_gain:g} s, second-order low-pass
 compensation) of the default vehicle at max q (t = 60 s, 350 m/s, q =
 {fm.condition.dynamic_pressure / 1e3:.2f} kPa). The airframe is statically unstable
 (mu_alpha = {fm.mu_alpha:.3f} 1/s^2: slender-body lift on the nose only). Tables: the
@@ -89,6 +94,10 @@ through the closed loop, integrated up to the highest mode kept.
 The gust's length makes its duration (0.17 s) close to the first bending period, so the
 dynamic moment M_F is of the order of the pseudostatic M_R here, unlike the seed's
 triangular-gust example (M_F < 5 % of M_R), where the gust was long.
+A fin-stabilized variant (no autopilot, fixed nozzles, the last bay flared to
+{FLARE_DIAMETER:g} m so that the centre of pressure lies aft of the CG) is checked as an
+open-loop model: with its elastic modes made {STIFFEN:g} times stiffer, its rigid poles
+are the hand-derived short period's (weathercock pair and the drift root near T/(MV)).
 """
     return Section("In-flight coupled dynamics and gust loads (seed secs. 3-4, Figs. 10-14)",
                    text, tuple(checks), tuple(tables), tuple(figs), tuple(notes))
@@ -111,6 +120,46 @@ def _rigid_check(fm) -> Check:
     return Check("divergence root of the uncontrolled rigid vehicle (1/s) vs the cubic "
                  "s^3 + N/(MV) s^2 - mu_a s + mu_a T/(MV)", got, want, 1e-9,
                  "round-off of a 4x4 eigenproblem")
+
+
+def _open_loop_check(vehicle: Vehicle) -> Check:
+    """The fin-stabilized variant (no autopilot, fixed nozzles, the last bay flared to
+    6 m: the flare's slender-body lift stands for fins) with its elastic modes made very
+    stiff: the open-loop weathercock pole against the hand-derived rigid short period
+    (translation and pitch about the CG, ``N_alpha alpha_T`` at the centre of pressure,
+    ``alpha_T = -theta - y'/V``, thrust along the axis):
+    ``s^3 + N/(M V) s^2 - mu_a s + mu_a T/(M V) = 0``, ``N = 2 q S_end`` and ``x_cp`` from
+    the outer mould line by hand (running load constant between the profile breaks)."""
+    d = np.array(vehicle.table.diameter)
+    d[-1] = FLARE_DIAMETER
+    fin = replace(vehicle, control=None, table=replace(vehicle.table, diameter=d),
+                  stages=tuple(replace(s, nozzle="fixed") for s in vehicle.stages))
+    cond = fin.flight_condition()
+    cfg = fin.configuration("flight", cond.time)
+    k = STIFFEN
+    model = replace(cfg.model, EI=cfg.model.EI * k, KAG=cfg.model.KAG * k,
+                    joints=tuple(replace(j, stiffness=j.stiffness * k)
+                                 for j in cfg.model.joints),
+                    slosh=tuple(replace(s, stiffness=s.stiffness * k**1.5)
+                                for s in cfg.model.slosh))
+    T = fin.phase(cond.time).thrust
+    m = build(model, T, cfg.thrust_station, cond, None, n_modes=4)
+    p = model.mass_properties()
+    st = np.asarray(model.stations, float)
+    xs = np.concatenate([[st[0]], 0.5 * (st[:-1] + st[1:])])
+    S = np.pi * np.concatenate([[0.0], model.diameter]) ** 2 / 4
+    N = 2 * cond.dynamic_pressure * S[-1]
+    x_cp = float(np.sum(np.diff(S) * 0.5 * (xs[:-1] + xs[1:])) / S[-1])
+    mu = N * (p.cg - x_cp) / p.pitch_inertia
+    MV = p.mass * cond.velocity
+    want = np.roots([1.0, N / MV, -mu, mu * T / MV])
+    got = np.linalg.eigvals(m.A)
+    err = max(float(np.min(np.abs(got - s)) / abs(s)) for s in want)
+    return Check("fin-stabilized open loop, elastic modes stiffened: rigid poles (weathercock "
+                 "pair, drift) vs the hand-derived short period, max abs(s - s_hand) / "
+                 "abs(s_hand)", err, 0.0, 1e-5, "residual coupling to the modes above "
+                 "3000 rad/s, O((abs(s)/w_1)^2) times the coupling ratios (seen 6e-7)",
+                 kind="abs")
 
 
 def _axial_check(vehicle) -> Check:

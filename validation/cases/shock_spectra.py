@@ -214,7 +214,7 @@ def newmark_comparison(rate: float = 10_000.0, duration: float = 0.6) -> Newmark
     modes = cfg.modes(12)
     gamma = sb.base_participation(cfg.model, modes, (cfg.thrust_station,))
     asm = assemble_model(cfg.model, (cfg.thrust_station,))
-    ax = axial_state(asm, cfg.model.rhoA[asm.mesh.bay], cfg.axial_acceleration,
+    ax = axial_state(asm, asm.rhoA, cfg.axial_acceleration,
                      cfg.thrust_station, follower=False)
     K = (asm.stiffness + asm.supports.ground_stiffness(asm.n_dof) + ax.stiffness).toarray()
     M = asm.mass.toarray()
