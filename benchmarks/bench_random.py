@@ -40,7 +40,7 @@ def problem() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, InputPSD]
     modes = cfg.modes(N_MODES)
     # the seed's uniform 60 mph wind (Fig. 17), the old default profile of ``analyse``
     wind = WindProfile.uniform(v.units.seed_wind_speed)
-    res = analyse(cfg, modes, v.launcher.x, v.launcher.height,  # type: ignore[union-attr]
+    res = analyse(cfg, modes, v.launcher.base, v.launcher.height,  # type: ignore[union-attr]
                   wind, v.units)
     x = np.linspace(modes.x[0], modes.x[-1], N_STATIONS)
     R = np.column_stack([np.interp(x, modes.x, modes.deflection[:, n])

@@ -27,6 +27,7 @@ from loads.report.output import Output
 from loads.report.sections import ANALYSES, REPORT_ANALYSES
 from loads.units import SI
 from loads.vehicle import vehicle_from
+from loads.vehicle.examples import EXAMPLES, example_path
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -46,6 +47,10 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into head & co.
         sys.stderr.close()
         return 0
+
+
+VEHICLE_HELP = ("vehicle TOML file, or the name of an example vehicle (`missile-dynamics "
+                "examples` lists them); default: the embedded default vehicle")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -84,7 +89,8 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("file", nargs="?", type=Path, default=None,
                    help="campaign TOML (default: the embedded default campaign)")
     c.add_argument("--vehicle", type=Path, default=None,
-                   help="vehicle TOML file, replacing the one the campaign names")
+                   help="vehicle TOML file or example name, replacing the one the "
+                   "campaign names")
     c.add_argument("--out", type=Path, default=Path("missile-dynamics-out/campaign"),
                    help="output directory (default ./missile-dynamics-out/campaign)")
     c.add_argument("--store", type=Path, default=None,
@@ -103,10 +109,15 @@ def _parser() -> argparse.ArgumentParser:
                         description="Read a vehicle file strictly and print its units, mass "
                         "properties per stage and per body, and what each analysis will "
                         "use; exit 2 with a one-line error if the file is not valid.")
-    ck.add_argument("--vehicle", type=Path, default=None,
-                    help="vehicle TOML file (default: the embedded default vehicle)")
+    ck.add_argument("--vehicle", type=Path, default=None, help=VEHICLE_HELP)
     ck.add_argument("--json", action="store_true", help="print the summary as JSON")
     ck.set_defaults(run=_check)
+
+    ex = sub.add_parser("examples", help="list the example vehicles shipped with the "
+                        "package", description="List the example vehicles (name, class, "
+                        "file); pass a name to --vehicle of any command.")
+    ex.add_argument("--json", action="store_true", help="print the list as JSON")
+    ex.set_defaults(run=_examples)
     return p
 
 
@@ -122,8 +133,7 @@ def _plain(doc: str) -> str:
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--vehicle", type=Path, default=None,
-                   help="vehicle TOML file (default: the embedded default vehicle)")
+    p.add_argument("--vehicle", type=Path, default=None, help=VEHICLE_HELP)
     p.add_argument("--out", type=Path, default=Path("missile-dynamics-out"),
                    help="directory for CSV, PNG and VTU output (default ./missile-dynamics-out)")
     p.add_argument("--json", action="store_true",
@@ -226,6 +236,17 @@ def _campaign(args: argparse.Namespace) -> int:
     result = run_campaign(campaign, out / "store" if args.store is None else args.store,
                           args.workers, args.scheduler, progress, args.retry_failed)
     _emit(campaign_output(result, out), args.json)
+    return 0
+
+
+def _examples(args: argparse.Namespace) -> int:
+    rows = [{"name": n, "description": d, "file": str(example_path(n))}
+            for n, d in EXAMPLES.items()]
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        for r in rows:
+            print(f"{r['name']:<20} {r['description']}\n{'':<20} {r['file']}")
     return 0
 
 

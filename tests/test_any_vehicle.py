@@ -291,3 +291,52 @@ def test_fins_add_their_normal_force_at_their_station():
     with pytest.raises(InputError, match=r"\[\[fin\]\] #1 \"tail fins\" x = 31.0: must lie "
                                          r"on the vehicle"):
         replace(bare, fins=(Fin("tail fins", 31.0, 6.0),))
+
+
+# --- the trajectory of a vehicle -----------------------------------------------------
+
+
+def test_the_ascent_phases_of_the_default_vehicle():
+    """The stages as the point-mass ascent sees them (validated in test_trajectory.py on
+    these very numbers): the propellant of each stage's tanks, and the mass dropped at
+    stage-2 ignition = the structure aft of the stage-2 stack (exact integral of the
+    station table) plus the point masses on it (the separation ring at 11 m stays)."""
+    from loads.vehicle.flight_path import ascent_phases
+    from tests.test_trajectory import M0, PHASES
+
+    v = default_vehicle()
+    got = ascent_phases(v)
+    tb = v.table
+    aft = tb.stations[1:] > 11.0
+    dropped = float(np.sum(tb.rhoA[aft] * np.diff(tb.stations)[aft])) + sum(
+        m.mass for m in v.masses if m.x > 11.0)
+    assert got[0].dropped_mass == pytest.approx(dropped, rel=1e-12)
+    assert got[0].dropped_mass == pytest.approx(PHASES[0].dropped_mass, abs=0.5)
+    for a, b in zip(got, PHASES):
+        assert (a.ignition, a.burn_time, a.thrust, a.propellant_mass) == (
+            b.ignition, b.burn_time, b.thrust, b.propellant_mass)
+    assert v.configuration("flight", 0.0).mass == pytest.approx(M0, abs=0.5)
+    assert got[1].dropped_mass == 0.0 and got[1].separation is None
+
+
+def test_a_computed_trajectory_gives_the_max_q_condition():
+    """No [[flight_condition]] and a computed [trajectory]: the flight analyses run at
+    its maximum dynamic pressure (C_D 0.4, vertical: 27.3 kPa near 65 s by the
+    trajectory module's own check), and a kick that dives into the ground is refused
+    before any analysis."""
+    from loads.vehicle import TrajectoryInput
+    from loads.vehicle.flight_path import trajectory, with_conditions
+
+    v = replace(default_vehicle(), flight_conditions=(),
+                trajectory=TrajectoryInput(drag_coefficient=0.4))
+    v = with_conditions(v, ())
+    c = v.flight_condition()
+    assert c.name == "max q"
+    # the condition interpolates velocity and density linearly between the 0.1 s
+    # samples, max_q fits a parabola to q: they agree to O(dt^2) ~ 1e-7
+    assert c.dynamic_pressure == pytest.approx(trajectory(v).max_q().dynamic_pressure,
+                                               rel=1e-6)
+    assert 60.0 < c.time < 70.0 and 25e3 < c.dynamic_pressure < 30e3
+    dive = replace(v, trajectory=TrajectoryInput(pitch_over_time=10.0, pitch_over_angle=2.0))
+    with pytest.raises(InputError, match="falls back to the ground before the last burnout"):
+        trajectory(dive)

@@ -26,7 +26,7 @@ def setup():
     v = default_vehicle()
     cfg = v.configuration("launcher")
     modes = cfg.modes(12)
-    res = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI)
+    res = analyse(cfg, modes, v.launcher.base, v.launcher.height, SEED_WIND, SI)
     return v, cfg, modes, res
 
 
@@ -80,7 +80,7 @@ def test_resultant_is_seed_eq_46(setup):
 
 def test_lift_scales_with_the_mean_square_coefficient(setup):
     v, cfg, modes, res = setup
-    r2 = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI,
+    r2 = analyse(cfg, modes, v.launcher.base, v.launcher.height, SEED_WIND, SI,
                  lift=StrouhalSpectrum(rms=0.2))
     # linear response: mean square proportional to C_L rms^2 (0.2 / 0.1)^2 = 4
     assert np.allclose(r2.lift.moment, 4 * res.lift.moment, rtol=1e-12, atol=0)
@@ -88,7 +88,7 @@ def test_lift_scales_with_the_mean_square_coefficient(setup):
 
 def test_exposure_time_peak_factor(setup):
     v, cfg, modes, res = setup
-    r = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI,
+    r = analyse(cfg, modes, v.launcher.base, v.launcher.height, SEED_WIND, SI,
                 exposure_time=600.0)
     k = r.lift_factor[-1, 1]
     nu_t = res.lift.moment_rate()[-1, 1] * 600.0
@@ -138,7 +138,7 @@ def test_miles_is_seed_eq_43_term_by_term(setup):
     # seed eq. 43 with M_n = 1: u^2(x) = d C_L^2 / (8 U) sum_n W_n^2 phi_n(x)^2 F(S_n) /
     # (zeta_n w_n^3), S_n = f_n d / U -- written out from the modes, no library call
     v, cfg, modes, _ = setup
-    r = analyse(cfg, modes, v.launcher.x, v.launcher.height, SEED_WIND, SI, method="miles")
+    r = analyse(cfg, modes, v.launcher.base, v.launcher.height, SEED_WIND, SI, method="miles")
     lift = StrouhalSpectrum.lift()
     U, d = SEED_WIND_SPEED, 3.0
     W = r.load.modal_force
@@ -151,7 +151,7 @@ def test_miles_is_seed_eq_43_term_by_term(setup):
 def test_random_response_refuses_unnormalized_modes(setup):
     v, cfg, modes, _ = setup
     with pytest.raises(InputError, match="normalization"):
-        analyse(cfg, modes.normalized("tip"), v.launcher.x, v.launcher.height, SEED_WIND, SI)
+        analyse(cfg, modes.normalized("tip"), v.launcher.base, v.launcher.height, SEED_WIND, SI)
 
 
 @pytest.mark.parametrize("stations", [[0.0], [0.0, 5.0, 5.0], [-1.0, 10.0], [0.0, 31.0]])
@@ -166,3 +166,66 @@ def test_wind_loading_at_given_stations_matches_the_default_sampling_on_its_node
     own = wind_loading(model, OPEN_TERRAIN, 30.0, 3.0, 0.55, 1.225)
     given = wind_loading(model, OPEN_TERRAIN, 30.0, 3.0, 0.55, 1.225, stations=own.x[::2])
     np.testing.assert_array_equal(given.drag, own.drag[::2])
+
+
+# --- a launcher with several supports ----------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def rail():
+    """The default vehicle on two shoes, the forward one taking the axial load, so that
+    the axial reaction station (launcher.x = 12) is not the wind datum (launcher.base =
+    30, the aft-most support); an open-terrain power law, where the datum matters."""
+    from dataclasses import replace
+
+    from loads.vehicle.model import Launcher, Support
+
+    launcher = Launcher((Support(12.0, lateral=2.0e8, axial=1.76e9, name="forward shoe"),
+                         Support(30.0, lateral=1.0e9, name="aft shoe")), height=3.0)
+    v = replace(default_vehicle(), launcher=launcher)
+    return v, ground_wind_loads(v, exponent=1 / 7, reference_height=10.0)
+
+
+def test_rail_wind_datum_is_the_aft_most_support(rail):
+    v, res = rail
+    assert v.launcher.x == 12.0 and v.launcher.base == res.base_station == 30.0
+    # z = h + (x_base - x): 3 m at the aft shoe, 33 m at the nose
+    assert np.interp(30.0, res.wind.x, res.wind.height) == pytest.approx(3.0, rel=1e-14)
+    assert res.wind.height[0] == pytest.approx(33.0, rel=1e-14)
+    assert res.wind.speed[0] == pytest.approx(SEED_WIND_SPEED * 3.3 ** (1 / 7), rel=1e-12)
+
+
+def test_rail_shoes_carry_the_whole_drag(rail):
+    """Both shoes are springs of the launcher model: their reactions k u sum to the
+    total drag (gravity's geometric stiffness has no lateral resultant, and the
+    consistent load of the linear samples is the trapezoidal total: round-off)."""
+    v, res = rail
+    x = res.modes.x
+    u = res.steady.deflection
+    react = sum(s.lateral * u[int(np.argmin(np.abs(x - s.x)))] for s in v.launcher.supports)
+    assert react == pytest.approx(res.wind.total_drag(), rel=1e-9)
+    assert res.modes.n_rigid == 0
+
+
+def test_rail_moments_are_reported_at_each_support(rail, tmp_path):
+    """One row per support, base first, named; the default table includes the forward
+    shoe's station (not a bay boundary); the speed sweep's base moment is the row of
+    the aft-most support; the report tables the supports and says where the base is."""
+    from loads.analyses.ground_wind import resultant_vs_speed
+    from loads.report.ground_wind import ground_wind_output
+
+    v, res = rail
+    rows = res.support_table()
+    assert [r.station for r in rows] == [30.0, 12.0]
+    assert res.support_names == ("forward shoe", "aft shoe")
+    assert rows[1].distance_from_base == 18.0
+    assert 12.0 in [r.station for r in res.table()]
+    # the overhang's root carries the larger steady moment on this rail
+    assert rows[1].steady_drag > rows[0].steady_drag > 0
+    sweep = resultant_vs_speed(v, np.array([SEED_WIND_SPEED]), res.options, modes=res.modes)
+    assert sweep.resultant[0] == pytest.approx(rows[0].resultant, rel=1e-12)
+    out = ground_wind_output(res, sweep, "rail", tmp_path)
+    assert "at each support" in out.tables[1].caption
+    assert [r[0] for r in out.tables[1].rows] == ["aft shoe", "forward shoe"]
+    assert any("aft-most support, x = 30" in n for n in out.notes)
+    assert [s["name"] for s in out.data["supports"]] == ["aft shoe", "forward shoe"]

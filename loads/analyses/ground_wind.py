@@ -29,6 +29,17 @@ Modelling choices (each an argument)
     * Not modelled: along-wind buffeting by the wind's own turbulence, aeroelastic
       (motion-induced) forces and lock-in, the tip's 3-D flow (seed: conservative).
 
+Several supports (a rail, a tower with arms): the launcher modes and the static solve
+carry a spring at every support. The wind's datum is the aft-most support
+(:attr:`Launcher.base`, ``height`` above the ground). The *base moment* (the speed sweep,
+the base-moment PSD, ``distance_from_base``) is the moment on the section just forward
+of that support, where a single-support launcher takes the whole overturning moment; on
+several supports the moment at each of them is what a loads engineer designs the shoes,
+arms and the vehicle's attachment frames to, and the largest is often at a forward one
+(the root of the overhang), so :meth:`GroundWindLoads.support_table` gives every
+support's row (the section just forward of it), and the table's default stations include
+them.
+
 Units: the vehicle's. Moments follow ``beams.conventions``; the table reports magnitudes.
 """
 
@@ -69,7 +80,7 @@ if TYPE_CHECKING:
 class StationMoments:
     """One row of the Fig. 17-like table (moments, magnitudes).
 
-    ``distance_from_base`` is measured up from the launcher station."""
+    ``distance_from_base`` is measured up from the aft-most support (the wind datum)."""
 
     station: float
     distance_from_base: float
@@ -97,9 +108,11 @@ class GroundWindLoads:
     drag_factor, lift_factor : (n_elements, 2) peak factors applied (3 or Davenport).
     element_x : (n_elements, 2) element-end stations.
     resultant : (n_elements, 2) eq. 46 moment (magnitude).
-    base_station : launcher station.
+    base_station : the wind datum, ``base_height`` above the ground: the aft-most support.
     bay_stations : (n_bays + 1,) the station table's stations, table default.
     options : the options of :func:`ground_wind_loads` (None from :func:`analyse`).
+    support_stations : stations of the supports (springs and clamps), nose first.
+    support_names : their names (the launcher's; stations only from :func:`analyse`).
     """
 
     label: str
@@ -122,6 +135,14 @@ class GroundWindLoads:
     base_station: float
     bay_stations: np.ndarray
     options: GroundWindOptions | None = None
+    support_stations: tuple[float, ...] = ()
+    support_names: tuple[str, ...] = ()
+
+    @property
+    def base_section(self) -> tuple[int, int]:
+        """``(element, end)`` of the base moment's section: just forward of the base
+        station (the aft end of the element ending there)."""
+        return node_section(self.element_x, self.base_station, "fwd", hint=" of the modes")
 
     @property
     def steady_moment(self) -> np.ndarray:
@@ -139,10 +160,14 @@ class GroundWindLoads:
         return self.lift_factor * self.lift.rms_moment
 
     def table(self, stations: np.ndarray | None = None) -> list[StationMoments]:
-        """Rows at node ``stations`` (default: the bay stations, base first); the value is
-        the section just forward of the node (the aft end of the element ending there)."""
+        """Rows at node ``stations`` (default: the bay stations and the supports, aft
+        first); the value is the section just forward of the node (the aft end of the
+        element ending there)."""
         if stations is None:
-            stations = self.bay_stations[::-1]
+            tol = 1e-9 * float(np.ptp(self.bay_stations))
+            extra = [x for x in self.support_stations
+                     if np.min(np.abs(self.bay_stations - x)) > tol]
+            stations = np.sort(np.concatenate([self.bay_stations, extra]))[::-1]
         rows = []
         for s in np.asarray(stations, float):
             e, end = node_section(self.element_x, float(s), "fwd", hint=" of the modes")
@@ -151,6 +176,10 @@ class GroundWindLoads:
                 float(self.drag_peak[e, end]), float(self.lift_peak[e, end]),
                 float(self.resultant[e, end])))
         return rows
+
+    def support_table(self) -> list[StationMoments]:
+        """One :meth:`table` row per support, the aft-most (the base) first."""
+        return self.table(np.array(self.support_stations[::-1]))
 
     def to_frame(self, stations: np.ndarray | None = None) -> Any:
         """:meth:`table` as a pandas DataFrame."""
@@ -170,7 +199,8 @@ class GroundWindLoads:
         """One-sided PSD (moment^2 per rad/s) of the base moment in the drag and lift
         planes at ``omega`` (rad/s), full double sum."""
         keep = np.arange(self.modes.n_rigid, self.modes.n)
-        R = self.modes.moment[-1, 1, keep][None, :]
+        e, end = self.base_section
+        R = self.modes.moment[e, end, keep][None, :]
         G = self.load.matrix[np.ix_(keep, keep)]
         w = self.modes.omega[keep]
         d = response_psd(omega, w, self.zeta, G, self.drag_psd, R)[:, 0]
@@ -206,17 +236,23 @@ def ground_wind_loads(vehicle: Vehicle, options: GroundWindOptions | None = None
         C_DS 0.55, 3 sigma, zeta 0.01, 12 modes, full double sum); ``overrides`` replace
         single options (``speed=20.0``).
     lift, drag : coefficient spectra; default :meth:`StrouhalSpectrum.lift` / ``.drag``.
+
+    The wind's datum is the aft-most support (``launcher.base``), ``launcher.height``
+    above the ground; every support is a spring of the launcher modes.
     """
     opts = merged(options or vehicle.options(GroundWindOptions), overrides)
     launcher = launcher_of(vehicle)
     cfg = vehicle.configuration("launcher")
     modes = cfg.modes(opts.n_modes)
-    res = analyse(cfg, modes, launcher.x, launcher.height, wind_profile(vehicle.units, opts),
-                  vehicle.units, lift, drag, opts.drag_coefficient, opts.zeta, opts.method,
-                  opts.correlation_diameters, opts.sigma_factor, opts.exposure_time,
-                  air_density(vehicle.units, opts))
+    res = analyse(cfg, modes, launcher.base, launcher.height,
+                  wind_profile(vehicle.units, opts), vehicle.units, lift, drag,
+                  opts.drag_coefficient, opts.zeta, opts.method, opts.correlation_diameters,
+                  opts.sigma_factor, opts.exposure_time, air_density(vehicle.units, opts))
+    names = {s.x: s.name for s in launcher.supports}
     # the options identify the result only with the default spectra
-    return replace(res, options=opts if lift is None and drag is None else None)
+    return replace(res, options=opts if lift is None and drag is None else None,
+                   support_names=tuple(names.get(x, f"support at x = {x:g}")
+                                       for x in res.support_stations))
 
 
 def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: float,
@@ -229,7 +265,8 @@ def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: 
             air_density: float | None = None) -> GroundWindLoads:
     """:func:`ground_wind_loads` on given launcher modes (reused across wind speeds); the
     defaults are :class:`~loads.options.GroundWindOptions`'; ``air_density`` None: ISA
-    sea level in ``units``."""
+    sea level in ``units``. ``base_station``: the wind datum, ``base_height`` above the
+    ground (a vehicle's ``launcher.base``, its aft-most support)."""
     lift = StrouhalSpectrum.lift() if lift is None else lift
     drag = StrouhalSpectrum.drag() if drag is None else drag
     rho = units.sea_level_density if air_density is None else air_density
@@ -280,7 +317,9 @@ def analyse(cfg: Configuration, modes: Modes, base_station: float, base_height: 
         lift_psd=lift_psd, drag_psd=drag_psd, load=load, steady=steady, drag=r_drag,
         lift=r_lift, drag_factor=k_d, lift_factor=k_l, element_x=modes.element_x,
         resultant=res, base_station=float(base_station),
-        bay_stations=np.asarray(cfg.model.stations, float))
+        bay_stations=np.asarray(cfg.model.stations, float),
+        support_stations=tuple(sorted({float(s.x) for s in cfg.model.springs}
+                                      | {float(c.x) for c in cfg.model.clamps})))
 
 
 def _peak(r: RandomResponse, exposure_time: float) -> np.ndarray:
@@ -294,7 +333,8 @@ def _peak(r: RandomResponse, exposure_time: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class SpeedSweep:
-    """Base moments (magnitudes) vs mean wind speed at the reference height."""
+    """Base moments (magnitudes; the section just forward of the aft-most support) vs
+    mean wind speed at the reference height."""
 
     speed: np.ndarray
     steady_drag: np.ndarray
@@ -331,10 +371,11 @@ def resultant_vs_speed(vehicle: Vehicle, speeds: np.ndarray | None = None,
     height = wind_profile(vehicle.units, opts).reference_height
     for u in speeds:
         prof = WindProfile(speed=float(u), reference_height=height, exponent=opts.exponent)
-        r = analyse(cfg, modes, launcher.x, launcher.height, prof, vehicle.units, None, None,
-                    opts.drag_coefficient, opts.zeta, opts.method, opts.correlation_diameters,
-                    opts.sigma_factor, opts.exposure_time, air_density(vehicle.units, opts))
-        rows.append([r.steady_moment[-1, 1], r.drag_peak[-1, 1], r.lift_peak[-1, 1],
-                     r.resultant[-1, 1]])
+        r = analyse(cfg, modes, launcher.base, launcher.height, prof, vehicle.units, None,
+                    None, opts.drag_coefficient, opts.zeta, opts.method,
+                    opts.correlation_diameters, opts.sigma_factor, opts.exposure_time,
+                    air_density(vehicle.units, opts))
+        b = r.base_section
+        rows.append([r.steady_moment[b], r.drag_peak[b], r.lift_peak[b], r.resultant[b]])
     a = np.array(rows)
     return SpeedSweep(speeds, a[:, 0], a[:, 1], a[:, 2], a[:, 3])

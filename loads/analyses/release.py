@@ -17,15 +17,44 @@ Q_n`` with the constant drag's modal force, integrated exactly (:func:`fem.solve
 and the section loads are recovered by mode acceleration about the free-free
 inertia-relief moment of the drag (:mod:`loads.response.recovery`).
 
+Sequential release (a rail: :attr:`Launcher.release` ``"sequential"``). The supports let
+go group by group as the vehicle runs along the launcher: a group whose travel is ``d``
+lets go at ``t = sqrt(2 d / a)``, ``a = (T - W) / m`` the lift-off acceleration at full
+thrust (constant over the short run). Between two releases the vehicle is held by the
+supports not yet released, whose springs act at fixed vehicle stations (the shoes ride
+with it); after the last it is free-free. Each phase is linear time-invariant, so it is
+solved in its own modes (``n_modes + 2`` of them, rigid-body ones included: the free
+vehicle's two rigid-body modes are the held one's bounce and rock on its springs; no
+axial load, as after a simultaneous release) under the constant drag, in closed form at
+any time:
+
+.. math:: q(t) = \frac{Q}{w^2} + e^{-\zeta w t}\left[A \cos w_d t
+          + \frac{q_0' + \zeta w A}{w_d} \sin w_d t\right], \quad A = q_0 - \frac{Q}{w^2},
+
+and the state is carried across each release exactly in the model the modes represent:
+``X = X_s + Phi (q - Q / w^2)``, ``X' = Phi q'`` (the truncated modes quasi-static at the
+phase's static deflection ``X_s``, as mode acceleration assumes), projected on the next
+phase's modes with the mass matrix (``q = Y^T M X``; the rigid-body motion of one phase
+is rigid in the next, M-orthogonal to its elastic modes, so it drops out). Why modes and
+not a state-space ``expm`` of the whole model: the loads keep the mode-acceleration
+recovery and the per-mode-count convergence of the simultaneous release, and with every
+mode kept they are the exact solution (checked against ``solve_ivp`` in the tests).
+
 Modelling choices (after the seed): the axial load is dropped after release (seed:
 "the axial load P does not affect the bending dynamics"), so the free-free modes are
 those of the launcher model without supports and without axial load; before release the
 static shape includes gravity's beam-column effect on the launcher. The slosh springs
-keep their launcher stiffness at the instant of release (the liquid is the same).
+keep their launcher stiffness at the instant of release (the liquid is the same). On a
+rail the axial load is dropped from lift-off on as well (the held phases' modes are
+those of the stick model on the remaining springs), the wind is the one at the launcher
+(the rise of a few metres along the rail is neglected) and the shoes carry no friction.
+
+Units: the vehicle's (consistent); times in its time unit (s).
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
@@ -35,8 +64,8 @@ from beams.conventions import node_section
 from beams.loading import LateralLoads, checked
 from beams.model import StickModel
 from beams.modes import Modes
-from fem import checks
-from fem.errors import InputError
+from fem import CoarseStepWarning, checks
+from fem.errors import InputError, ModelError
 from loads.analyses.ground_wind import (
     GroundWindLoads,
     air_density,
@@ -57,10 +86,74 @@ from loads.response.recovery import (
 )
 from loads.units import UnitSystem
 from loads.vehicle import Vehicle
-from loads.vehicle.model import launcher_of
+from loads.vehicle.model import Launcher, item_label, launcher_of
 
 #: Modal damping after release in the seed's damped case (sec. 5.2.2: b_n = 0.02).
 SEED_DAMPING = ReleaseOptions().zeta
+
+
+@dataclass(frozen=True)
+class SupportRelease:
+    """Launcher supports that let go together.
+
+    Attributes
+    ----------
+    time : after lift-off (the first motion along the launcher), >= 0
+    stations : stations of the supports let go (their lateral and rotational springs)
+    names : their names, for the output (default: by station)
+    travel : the vehicle's travel along the launcher when they let go (0: at lift-off)
+    """
+
+    time: float
+    stations: tuple[float, ...]
+    names: tuple[str, ...] = ()
+    travel: float = 0.0
+
+    def __post_init__(self) -> None:
+        checks.non_negative("time", self.time)
+        checks.non_negative("travel", self.travel)
+        xs = tuple(checks.finite(f"stations[{i}]", x) for i, x in enumerate(self.stations))
+        if not xs:
+            raise InputError("stations", self.stations, "a release lets go of at least "
+                             "one support")
+        names = tuple(self.names) or tuple(f"support at x = {x:g}" for x in xs)
+        if len(names) != len(xs):
+            raise InputError("names", self.names, f"must name each of the {len(xs)} "
+                             "supports")
+        object.__setattr__(self, "stations", xs)
+        object.__setattr__(self, "names", names)
+
+    def describe(self, length: str = "") -> str:
+        """E.g. ``"t = 0.769 s: forward shoe (x = 12 m), after 1 m of travel"``."""
+        L = f" {length}" if length else ""
+        who = ", ".join(f"{n} (x = {x:g}{L})" for n, x in zip(self.names, self.stations))
+        run = f", after {self.travel:g}{L} of travel" if self.travel > 0 else ", at lift-off"
+        return f"t = {self.time:.4g} s: {who}{run}"
+
+
+@dataclass(frozen=True)
+class ReleasePhase:
+    """An interval of the transient with a fixed set of supports.
+
+    Attributes
+    ----------
+    start, end : s after lift-off (``end`` inf for the last, free-free phase)
+    held : stations of the supports still holding (empty: free-free)
+    system : the phase's modes (no axial load), the drag's modal forces and pseudostatic
+        section loads (inertia relief where rigid-body modes survive)
+    static_displacement : (n_dof,) the phase's static deflection under the drag
+    """
+
+    start: float
+    end: float
+    held: tuple[float, ...]
+    system: ModalSystem
+    static_displacement: np.ndarray
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """(n_modes,) elastic frequencies (Hz) of the phase's kept modes."""
+        return self.system.modes.frequency[self.system.elastic]
 
 
 @dataclass(frozen=True)
@@ -91,11 +184,14 @@ class ReleaseResponse:
     ----------
     start : the pre-release state
     zeta : damping ratio of every elastic mode after release
-    coefficients : (n_elastic,) ``a_n``, initial elastic modal coordinates
+    coefficients : (n_elastic,) ``a_n``, initial elastic modal coordinates (in the modes
+        of the first phase after lift-off: the free-free modes for a simultaneous
+        release, the launcher's without axial load on a rail whose first shoe travels)
     expansion_moment : (n_elastic, n_elements, 2) ``sum_{n <= N} a_n m_n``: the initial
-        moment from the first N free-free modes (seed Fig. 19's curves)
+        moment from the first N of those modes (seed Fig. 19's curves)
     peak_moment, peak_shear : (n_elastic, n_elements, 2) largest |M|, |V| over the
-        transient with the first N elastic modes (seed Fig. 20), mode acceleration
+        transient with the first N elastic modes (of every phase on a rail; seed
+        Fig. 20), mode acceleration
     loads : the full transient with every elastic mode
     """
 
@@ -120,6 +216,11 @@ class LaunchStudy:
     system : the free-free modal system (modal forces, inertia-relief drag moment)
     responses : ``{(start name, zeta): ReleaseResponse}``
     duration, dt : transient length and step (s)
+    schedule : when each support lets go (one release at t = 0 when simultaneous)
+    phases : the intervals of a sequential release, each with its supports and modes
+        (empty for a simultaneous release: the free-free ``system`` from t = 0)
+    liftoff_acceleration : ``(T - W) / m`` that sets a sequential release's times (None
+        when simultaneous or when the times were given)
     """
 
     wind: WindLoading | None
@@ -132,6 +233,9 @@ class LaunchStudy:
     dt: float
     units: UnitSystem | None = None
     options: ReleaseOptions | None = None
+    schedule: tuple[SupportRelease, ...] = ()
+    phases: tuple[ReleasePhase, ...] = ()
+    liftoff_acceleration: float | None = None
 
     @property
     def element_x(self) -> np.ndarray:
@@ -140,6 +244,11 @@ class LaunchStudy:
     @property
     def dampings(self) -> tuple[float, ...]:
         return tuple(sorted({z for _, z in self.responses}))
+
+    @property
+    def sequential(self) -> bool:
+        """Whether the supports let go at different times (phases were solved)."""
+        return bool(self.phases)
 
     def response(self, start: str, zeta: float) -> ReleaseResponse:
         """The transient of the start named ``start`` at damping ``zeta``."""
@@ -192,6 +301,45 @@ def swing_options(vehicle: Vehicle, options: ReleaseOptions) -> GroundWindOption
     return replace(base, **wind, n_modes=max(base.n_modes, n_needed))
 
 
+def liftoff_acceleration(thrust: float, mass: float, g: float,
+                         field: str = "thrust") -> float:
+    """``a = (T - m g) / m``, the acceleration along the launcher at full thrust; an
+    error naming ``field`` when the thrust does not exceed the weight."""
+    checks.positive("mass", mass)
+    checks.positive("g", g)
+    weight = mass * g
+    if not checks.finite(field, thrust) > weight:
+        raise InputError(field, thrust, f"must exceed the lift-off weight m g = "
+                         f"{weight:.6g} for a sequential release (the vehicle would not "
+                         "move along the launcher)")
+    return (thrust - weight) / mass
+
+
+def release_schedule(launcher: Launcher, acceleration: float | None = None
+                     ) -> tuple[SupportRelease, ...]:
+    """When each of ``launcher``'s lateral supports lets go: all at t = 0 for a
+    simultaneous release; for a sequential one, each group of
+    :meth:`Launcher.release_order` at ``t = sqrt(2 d / a)`` (constant ``acceleration``
+    ``a`` from rest). Supports with only an axial spring carry no lateral load and are
+    left out."""
+    groups = launcher.release_order()
+    if launcher.release == "sequential":
+        if acceleration is None:
+            raise InputError("acceleration", None, "a sequential release needs the "
+                             "lift-off acceleration")
+        checks.positive("acceleration", acceleration)
+    out = []
+    for travel, sups in groups:
+        lateral = [s for s in sups if s.lateral > 0 or s.rotational > 0]
+        if not lateral:
+            continue
+        t = 0.0 if launcher.release == "simultaneous" else float(
+            np.sqrt(2 * travel / acceleration))  # type: ignore[operator]
+        out.append(SupportRelease(t, tuple(s.x for s in lateral),
+                                  tuple(s.name for s in lateral), float(travel)))
+    return tuple(out)
+
+
 def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
                    ground_wind: GroundWindLoads | None = None,
                    **overrides: Any) -> LaunchStudy:
@@ -211,13 +359,26 @@ def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
     The constrained-mode starts (``swing = "ground-wind"``) bend each launcher mode to
     ``swing_sigma`` times its rms modal coordinate under the vortex-shedding lift of the
     same wind, in the lift plane, where no steady load acts after release; ``swing =
-    "base-moment"`` bends it until its base moment equals the steady drag's.
+    "base-moment"`` bends it until its base moment equals the steady drag's (at the
+    support whose section carries the drag's largest moment: the only one of a tower).
+
+    A launcher with ``release = "sequential"`` lets its supports go at the times of
+    :func:`release_schedule`, from the lift-off acceleration ``(T - W) / m`` of the first
+    stage's thrust and the lift-off mass (an error if ``T <= W``). The wind's datum is the
+    aft-most support (:attr:`Launcher.base`, ``height`` above the ground).
     """
     opts = merged(options or vehicle.options(ReleaseOptions), overrides)
     launcher = launcher_of(vehicle)
     cfg = vehicle.configuration("launcher")
+    accel = None
+    if launcher.release == "sequential":
+        first = vehicle.stages[0]
+        accel = liftoff_acceleration(vehicle.phase(0.0).thrust, cfg.mass, vehicle.g,
+                                     f"{item_label('stage', 0, f'stage {first.number}')} "
+                                     "thrust")
+    schedule = release_schedule(launcher, accel)
     profile = wind_profile(vehicle.units, opts)
-    wind = wind_loading(cfg.model, profile, launcher.x, launcher.height,
+    wind = wind_loading(cfg.model, profile, launcher.base, launcher.height,
                         opts.drag_coefficient, air_density(vehicle.units, opts))
     drag = checked(cfg.model, distributed=wind.distributed)
     amplitudes = None
@@ -230,8 +391,10 @@ def launch_in_wind(vehicle: Vehicle, options: ReleaseOptions | None = None, *,
     dampings = tuple(sorted({opts.zeta, 0.0} if opts.undamped else {opts.zeta}))
     study = launch_release(cfg.model, drag, cfg.axial_acceleration, cfg.thrust_station,
                            opts.n_modes, dampings, opts.constrained_modes, opts.duration,
-                           opts.dt, wind=wind, swing_amplitudes=amplitudes)
-    return replace(study, units=vehicle.units, options=opts)
+                           opts.dt, wind=wind, swing_amplitudes=amplitudes,
+                           schedule=schedule if launcher.release == "sequential" else None)
+    return replace(study, units=vehicle.units, options=opts, schedule=schedule,
+                   liftoff_acceleration=accel)
 
 
 def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: float = 0.0,
@@ -241,7 +404,8 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
                    constrained_modes: int = ReleaseOptions().constrained_modes,
                    duration: float | None = None,
                    dt: float | None = None, wind: WindLoading | None = None,
-                   swing_amplitudes: np.ndarray | None = None) -> LaunchStudy:
+                   swing_amplitudes: np.ndarray | None = None,
+                   schedule: tuple[SupportRelease, ...] | None = None) -> LaunchStudy:
     """Release of a supported stick model bent by steady ``loads`` that keep acting.
 
     Parameters
@@ -250,19 +414,26 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
     loads : the steady lateral loads (the wind's drag)
     axial_acceleration, thrust_station : axial condition before release (gravity on the
         launcher; it shapes the pre-release state and the constrained modes only)
-    n_modes : free-free elastic modes kept (slosh and bending, in frequency order)
+    n_modes : free-free elastic modes kept (slosh and bending, in frequency order); a
+        held phase of a sequential release keeps as many modes, rigid-body ones included
+        (``n_modes + 2``)
     dampings : post-release damping ratios to run (seed: 0 and 0.02)
     constrained_modes : number of launcher bending modes used as starts (the seed
         recommends a start per constrained mode with appreciable wind-induced amplitude),
         each released at rest at the top of its swing, with no steady load
     swing_amplitudes : modal-coordinate amplitude of each launcher mode (mass-normalized,
         in launcher-mode order, as many as the launcher modes solved); None: each mode is
-        bent until its base moment equals the steady-load base moment (the response is
+        bent until its base moment equals the steady load's (at the support section,
+        just forward of a support, where the steady moment is largest; the response is
         linear in the start: scale by the real amplitude ratio)
     duration : transient length (s); default 5 periods of the lowest free-free bending
-        mode, which covers the seed's peaks (within the first cycles)
+        mode after the last release, which covers the seed's peaks (within the first
+        cycles)
     dt : output step (s); default 1/20 of the period of the highest mode kept
     wind : the wind the loads come from (kept in the result for reports)
+    schedule : None: every support lets go at t = 0 (simultaneous). Else the groups of
+        supports (by station) in order of time, every support of ``model`` in one of
+        them: a sequential release, solved phase by phase (see the module notes).
     """
     checks.integer("n_modes", n_modes, minimum=1)
     checks.integer("constrained_modes", constrained_modes, minimum=0)
@@ -273,9 +444,12 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
             checks.positive(name, v)
     if not (model.clamps or model.springs):
         raise InputError("model", "free", "must stand on its supports before release")
-    stations = loads.stations()
+    supports = support_stations(model)
+    if schedule is not None:
+        _check_schedule(model, supports, schedule)
+    stations = loads.stations() + supports
     free = model.free()
-    system = modal_system(free, 2 + n_modes, [loads])
+    system = modal_system(free, 2 + n_modes, [loads], stations=supports)
     pre = model.static(loads.forces, loads.moments, loads.distributed, axial_acceleration,
                        thrust_station, stations=stations)
     drag = ReleaseStart("steady wind", pre.vector, pre.moment, pre.shear, True)
@@ -286,41 +460,149 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
                                                                atol=1e-9 * model.length):
             raise InputError("thrust_station", thrust_station,
                              f"adds a node to the {what} that the free-free modes lack")
-    starts = (drag,) + _mode_starts(launcher_modes, constrained_modes, drag, swing_amplitudes)
+    # the base moment: at the support section (just forward of each support) where the
+    # drag's moment is largest -- the one support of a tower or hold-down posts; on a
+    # rail whose aft shoe is a lateral spring at the aft end that moment is zero there
+    base = max((node_section(system.modes.element_x, x, "fwd") for x in supports),
+               key=lambda e: abs(pre.moment[e]))
+    starts = (drag,) + _mode_starts(launcher_modes, constrained_modes, drag, swing_amplitudes,
+                                    base)
     md = system.modes
+    phases = () if schedule is None else release_phases(model, loads, schedule, n_modes,
+                                                        supports, system)
     omega = md.omega[system.elastic]
     bending = omega[[k == "bending" for k in md.kind[system.elastic]]]
     if duration is None:
-        duration = 5 * 2 * np.pi / (bending[0] if bending.size else omega[0])
+        last = schedule[-1].time if schedule else 0.0
+        duration = last + 5 * 2 * np.pi / (bending[0] if bending.size else omega[0])
     if dt is None:
-        dt = 2 * np.pi / omega[-1] / 20
+        top = max([omega[-1]] + [p.system.modes.omega[-1] for p in phases])
+        dt = 2 * np.pi / top / 20
     n_steps = int(np.ceil(duration / dt)) + 1
     responses = {}
     for s in starts:
         g = np.full((1, n_steps), 1.0 if s.wind_after_release else 0.0)
         case = LoadCase(system.patterns, g, float(dt))
         for z in dampings:
-            responses[(s.name, float(z))] = release_response(system, case, s, float(z))
+            responses[(s.name, float(z))] = (
+                release_response(system, case, s, float(z)) if not phases else
+                phased_response(phases, case, s, float(z)))
+    default = (SupportRelease(0.0, supports),)
     return LaunchStudy(wind=wind, launcher_modes=launcher_modes, free_modes=md,
-                        system=system, starts=starts, responses=responses,
-                        duration=float(duration), dt=float(dt))
+                       system=system, starts=starts, responses=responses,
+                       duration=float(duration), dt=float(dt),
+                       schedule=default if schedule is None else tuple(schedule),
+                       phases=phases)
+
+
+def support_stations(model: StickModel) -> tuple[float, ...]:
+    """Stations of ``model``'s supports (springs to ground and clamps), nose first."""
+    return tuple(sorted({float(s.x) for s in model.springs}
+                        | {float(c.x) for c in model.clamps}))
+
+
+def _check_schedule(model: StickModel, supports: tuple[float, ...],
+                    schedule: tuple[SupportRelease, ...]) -> None:
+    """Every support of ``model`` let go once, by a known station, in order of time."""
+    tol = 1e-9 * model.length
+    if isinstance(schedule, SupportRelease) or not isinstance(schedule, (tuple, list)) \
+            or not schedule:
+        raise InputError("schedule", schedule, "must be a non-empty tuple of "
+                         "SupportRelease, or None for a simultaneous release")
+    left = list(supports)
+    for i, ev in enumerate(schedule):
+        if not isinstance(ev, SupportRelease):
+            raise InputError(f"schedule[{i}]", type(ev).__name__, "must be a SupportRelease")
+        if i and ev.time < schedule[i - 1].time:
+            raise InputError(f"schedule[{i}] time", ev.time, "must not precede the "
+                             f"previous release ({schedule[i - 1].time:g} s)")
+        for x in ev.stations:
+            hit = [s for s in left if abs(s - x) <= tol]
+            if not hit:
+                raise InputError(f"schedule[{i}] stations", x, "is no support of the model "
+                                 "not yet released (supports at "
+                                 + ", ".join(f"{s:g}" for s in supports) + ")")
+            left.remove(hit[0])
+    if left:
+        raise InputError("schedule", tuple(left), "these supports are never released: "
+                         "every support must let go for the vehicle to fly")
+
+
+def _held(model: StickModel, stations: tuple[float, ...]) -> StickModel:
+    """``model`` keeping only the supports at ``stations``."""
+    tol = 1e-9 * model.length
+
+    def keep(x: float) -> bool:
+        return any(abs(x - s) <= tol for s in stations)
+
+    return replace(model, springs=tuple(s for s in model.springs if keep(s.x)),
+                   clamps=tuple(c for c in model.clamps if keep(c.x)))
+
+
+def release_phases(model: StickModel, loads: LateralLoads,
+                   schedule: tuple[SupportRelease, ...], n_modes: int,
+                   stations: tuple[float, ...], free: ModalSystem | None = None
+                   ) -> tuple[ReleasePhase, ...]:
+    """The phases of a sequential release: from lift-off (t = 0) on every support, then
+    on those not yet released after each group, free-free after the last; phases of
+    zero length are left out. Each keeps ``n_modes + 2`` modes (rigid-body ones
+    included: ``n_modes`` elastic ones when free-free) without axial load, on the mesh
+    with nodes at ``stations`` (every support's; ``free``: the free-free system when
+    already solved on that mesh)."""
+    held = support_stations(model)
+    tol = 1e-9 * model.length
+    bounds = [0.0] + [ev.time for ev in schedule]
+    sets = [held]
+    for ev in schedule:
+        held = tuple(s for s in held if all(abs(s - x) > tol for x in ev.stations))
+        sets.append(held)
+    out = []
+    for k, keep in enumerate(sets):
+        start = bounds[k]
+        end = bounds[k + 1] if k + 1 < len(bounds) else np.inf
+        if not end > start:
+            continue
+        if not keep and free is not None:
+            sys = free
+        else:
+            m = _held(model, keep)
+            # as many modes as the free-free phase, rigid-body ones included: the free
+            # vehicle's two rigid-body modes are the held one's bounce and rock on the
+            # springs (and with every free-free mode kept, every phase keeps all its own)
+            sys = modal_system(m, 2 + n_modes, [loads], stations=stations)
+        st = sys.model.static(loads.forces, loads.moments, loads.distributed,
+                              stations=loads.stations() + stations)
+        out.append(ReleasePhase(float(start), float(end), keep, sys, st.vector))
+    x0 = out[-1].system.modes.x
+    for ph in out:
+        if ph.system.modes.x.shape != x0.shape:
+            raise InputError("stations", stations, "the phases were meshed differently")
+    return tuple(out)
 
 
 def _mode_starts(modes: Modes, count: int, drag: ReleaseStart,
-                 amplitudes: np.ndarray | None) -> tuple[ReleaseStart, ...]:
+                 amplitudes: np.ndarray | None,
+                 base: tuple[int, int] = (-1, 1)) -> tuple[ReleaseStart, ...]:
     """The first ``count`` launcher bending modes at their swing amplitude, or (None)
-    scaled so that the base moment equals the drag start's, bent the same way."""
+    scaled so that the base moment (the section ``base``) equals the drag start's, bent
+    the same way."""
     if amplitudes is not None and len(amplitudes) < modes.n:
         raise InputError("swing_amplitudes", len(amplitudes),
                          f"must give one amplitude per launcher mode ({modes.n})")
     out = []
-    base_drag = drag.moment[-1, 1]
+    base_drag = drag.moment[base]
     for j in np.flatnonzero(np.array(modes.kind) == "bending")[:count]:
-        base = modes.moment[-1, 1, j]
+        m_base = modes.moment[base[0], base[1], j]
         if amplitudes is None:
-            s, how = base_drag / base, "base moment of the drag"
+            if base_drag == 0 or m_base == 0:
+                raise ModelError(f"launcher mode {j + 1} or the steady load has no base "
+                                 "moment: give swing_amplitudes (a start cannot be scaled "
+                                 "to the drag's base moment)")
+            s, how = base_drag / m_base, "base moment of the drag"
         else:
-            s, how = float(amplitudes[j]) * np.sign(base_drag / base), "swing"
+            # the same way as the drag where both bend the base (either way if not)
+            sign = np.sign(base_drag * m_base) or 1.0
+            s, how = float(amplitudes[j]) * sign, "swing"
         out.append(ReleaseStart(
             f"launcher mode {j + 1} ({modes.frequency[j]:.3g} Hz), {how}",
             modes.vectors[:, j] * s, modes.moment[:, :, j] * s, modes.shear[:, :, j] * s,
@@ -360,3 +642,98 @@ def release_response(system: ModalSystem, case: LoadCase, start: ReleaseStart,
     return ReleaseResponse(start=start, zeta=zeta, coefficients=a,
                            expansion_moment=expansion, peak_moment=peak_m,
                            peak_shear=peak_v, loads=loads)
+
+
+def phased_response(phases: tuple[ReleasePhase, ...], case: LoadCase, start: ReleaseStart,
+                    zeta: float) -> ReleaseResponse:
+    """Transient of a sequential release from ``start`` under ``case`` (the drag, or
+    nothing: one pattern, a constant history), for N = 1..n free-free elastic modes
+    (N + 2 modes, rigid-body ones included, in every phase)."""
+    first = phases[0].system
+    md0 = first.modes
+    if start.displacement.shape != (md0.vectors.shape[0],):
+        raise InputError("start.displacement", start.displacement.shape,
+                         f"must be a DOF vector of the release mesh ({md0.vectors.shape[0]},)")
+    g = case.histories
+    if g.shape[0] != 1 or np.ptp(g) != 0:
+        raise InputError("case.histories", g.shape, "a sequential release takes one "
+                         "constant load pattern (the drag, or none)")
+    n = phases[-1].system.modes.n - 2   # free-free elastic modes kept
+    t = case.t
+    _warn_coarse(phases, case.dt)
+    peak_m = np.empty((n,) + md0.moment.shape[:2])
+    peak_v = np.empty_like(peak_m)
+    # The hand-over between phases depends on the modes kept, so each mode count is a
+    # run of its own (n runs of a few closed-form evaluations: cheap beside the modes).
+    for k in range(1, n + 1):
+        mom, she = _phased_loads(phases, start.displacement, float(g[0, 0]), zeta, k, t)
+        peak_m[k - 1], peak_v[k - 1] = np.abs(mom).max(axis=-1), np.abs(she).max(axis=-1)
+    el0 = first.elastic
+    a = md0.left_vectors[:, el0].T @ (first.assembled.mass @ start.displacement)
+    # N free-free modes go with N + 2 - n_rigid modes of a held phase (see
+    # release_phases): the expansion with N is the first phase's with that many
+    expansion = np.cumsum(md0.moment[:, :, el0] * a, axis=2).transpose(2, 0, 1)
+    expansion = expansion[2 - md0.n_rigid:]
+    loads = TransientLoads(t=t, element_x=md0.element_x, moment=mom, shear=she,
+                           method="mode_acceleration", n_modes=n)
+    return ReleaseResponse(start=start, zeta=zeta, coefficients=a,
+                           expansion_moment=expansion, peak_moment=peak_m,
+                           peak_shear=peak_v, loads=loads)
+
+
+def _phased_loads(phases: tuple[ReleasePhase, ...], x0: np.ndarray, g: float, zeta: float,
+                  n: int, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Moment and shear (n_elements, 2, n_t) at times ``t`` with the first ``n + 2``
+    modes of every phase (rigid-body modes included: ``n`` elastic ones when free-free),
+    from rest at ``x0``, the load pattern times ``g`` acting."""
+    md0 = phases[0].system.modes
+    mom = np.empty(md0.moment.shape[:2] + t.shape)
+    she = np.empty_like(mom)
+    x, v = x0, np.zeros_like(x0)
+    for ph in phases:
+        sys = ph.system
+        md = sys.modes
+        el = slice(md.n_rigid, 2 + n)
+        w, Y, mass = md.omega[el], md.left_vectors[:, el], sys.assembled.mass
+        p = g * sys.modal_force[el, 0]
+        q0, v0 = Y.T @ (mass @ x), Y.T @ (mass @ v)
+        inside = (t >= ph.start) & (t < ph.end)
+        q, _ = modal_free_response(w, zeta, p, q0, v0, t[inside] - ph.start)
+        m_n, v_n = md.moment[:, :, el], md.shear[:, :, el]
+        # mode acceleration: (q'' + 2 zeta w q') / w^2 = Q / w^2 - q
+        mom[:, :, inside] = (g * sys.static_moment[:, :, 0] - m_n @ (p / w**2))[..., None] \
+            + m_n @ q
+        she[:, :, inside] = (g * sys.static_shear[:, :, 0] - v_n @ (p / w**2))[..., None] \
+            + v_n @ q
+        if np.isfinite(ph.end):
+            qe, ve = modal_free_response(w, zeta, p, q0, v0, np.array([ph.end - ph.start]))
+            phi = md.vectors[:, el]
+            x = g * (ph.static_displacement - phi @ (p / w**2)) + phi @ qe[:, 0]
+            v = phi @ ve[:, 0]
+    return mom, she
+
+
+def modal_free_response(omega: np.ndarray, zeta: float, force: np.ndarray, q0: np.ndarray,
+                        v0: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Exact ``q``, ``q'`` (n_modes, n_t) of ``q'' + 2 zeta w q' + w^2 q = Q`` (constant
+    ``Q``, ``0 <= zeta < 1``, ``w > 0``) from ``q0``, ``v0`` at t = 0, at times ``t``."""
+    w, tt = omega[:, None], np.asarray(t, float)[None, :]
+    wd = w * np.sqrt(1.0 - zeta**2)
+    qs = (force / omega**2)[:, None]
+    A = q0[:, None] - qs
+    B = (v0[:, None] + zeta * w * A) / wd
+    decay = np.exp(-zeta * w * tt)
+    c, s = np.cos(wd * tt), np.sin(wd * tt)
+    q = qs + decay * (A * c + B * s)
+    qd = decay * (v0[:, None] * c - (zeta * w * B + wd * A) * s)
+    return q, qd
+
+
+def _warn_coarse(phases: tuple[ReleasePhase, ...], dt: float) -> None:
+    """As :func:`fem.solve_modal` does: the samples alias modes above pi / dt."""
+    top = max(float(p.system.modes.omega[-1]) for p in phases)
+    if top * dt > np.pi:
+        warnings.warn(f"modes up to {top:.6g} rad/s lie above the Nyquist frequency "
+                      f"pi/dt = {np.pi / dt:.6g} rad/s: the response at the samples is "
+                      "exact, but the samples alias it and may miss its peaks; reduce dt",
+                      CoarseStepWarning, stacklevel=4)

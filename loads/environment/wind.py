@@ -2,8 +2,9 @@
 
 Heights ``z`` are above the ground: the station ``x`` (from the nose, positive aft) of a
 vehicle whose base station ``x_b`` stands ``h_b`` above the ground is at
-``z = h_b + (x_b - x)``. The wind blows along ``+y`` (the model's lateral axis), so its
-drag is a positive lateral load.
+``z = h_b + (x_b - x)``. On a launcher the base station is the aft-most support
+(``Launcher.base``), the one whose height the vehicle file gives. The wind blows along
+``+y`` (the model's lateral axis), so its drag is a positive lateral load.
 
 Units: consistent (the vehicle's); nothing here assumes SI: the standard values (10 m,
 60 mph, ISA sea-level density) come from :class:`loads.units.UnitSystem`.

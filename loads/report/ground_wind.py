@@ -43,6 +43,18 @@ def ground_wind_output(res: GroundWindLoads, sweep: SpeedSweep, vehicle: str, ou
         tuple((r.station, r.distance_from_base, r.steady_drag / div,
                r.oscillatory_drag / div, r.oscillatory_lift / div, r.resultant / div)
               for r in rows))
+    tables = [table]
+    if len(res.support_stations) > 1:
+        sup = res.support_table()
+        by_x = _support_names(res)
+        tables.append(Table(
+            "bending moment at each support (the section just forward of it), aft-most "
+            "(the base) first",
+            (Column("support", "", ""), Column("x", L, ".2f"), Column("M_DS", unit, ".4g"),
+             Column("k M_OD", unit, ".4g"), Column("k M_OL", unit, ".4g"),
+             Column("M_R", unit, ".4g")),
+            tuple((by_x[r.station], r.station, r.steady_drag / div, r.oscillatory_drag / div,
+                   r.oscillatory_lift / div, r.resultant / div) for r in sup)))
     f = res.modes.frequency
     speed, d = res.reference_speed, res.reference_diameter
     lift_st = res.lift_psd.features[0][0] * d / (2 * np.pi * speed)
@@ -61,14 +73,27 @@ def ground_wind_output(res: GroundWindLoads, sweep: SpeedSweep, vehicle: str, ou
              f"{sweep.oscillatory_lift[i] / sweep.steady_drag[i]:.2f} at "
              f"{sweep.speed[i]:.4g} {V}",
              f"moments are magnitudes in {u.label('moment')} scaled as shown; stations from "
-             "the nose")
+             "the nose",
+             f"base = the aft-most support, x = {res.base_station:g} {L} (the wind datum): "
+             "the base moment (speed sweep, PSD) is on the section just forward of it"
+             + ("; with several supports the largest moment may be at a forward one: see "
+                "the moments at each support" if len(res.support_stations) > 1 else ""))
     data = {"vehicle": vehicle, "case": res.label,
             "units": {"station": L, "moment": u.label("moment"), "speed": V},
             "peak": res.peak_description, "table": [vars(r) for r in rows],
+            "base_station": res.base_station,
+            "supports": [{"name": _support_names(res)[r.station], **vars(r)}
+                         for r in res.support_table()],
             "speed_sweep": {"speed": sweep.speed.tolist(),
                             "base_resultant": sweep.resultant.tolist()}}
     return Output(f"{vehicle} -- ground-wind loads on the launcher ({res.label})", summary,
-                  (table,), notes, tuple(figs), tuple(files), data)
+                  tuple(tables), notes, tuple(figs), tuple(files), data)
+
+
+def _support_names(res: GroundWindLoads) -> dict[float, str]:
+    """Each support's name by station (``x = ...`` when the result has no names)."""
+    names = res.support_names or tuple(f"x = {x:g}" for x in res.support_stations)
+    return dict(zip(res.support_stations, names))
 
 
 def _moments_csv(res: GroundWindLoads, path: Path) -> Path:

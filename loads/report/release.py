@@ -52,7 +52,9 @@ def release_output(study: LaunchStudy, vehicle: str, out: Path) -> Output:
               + tuple(r[f"{drag}, zeta={z_lo:g}"][k - 1] / div for k in picks)
               + (r[f"{drag}, zeta={z_hi:g}"][-1] / div,) for r in rows),
         note="pre-release: moment on the launcher; expansion: its expansion in the N "
-             "free-free modes (poor near the base, where free-free modes carry none)")
+             + ("+ 2 modes of the first phase on the rail (every shoe, no axial load)"
+                if study.sequential else
+                "free-free modes (poor near the base, where free-free modes carry none)"))
     tables = [main]
     others = study.starts[1:]
     if others:
@@ -81,6 +83,7 @@ def release_output(study: LaunchStudy, vehicle: str, out: Path) -> Output:
     summary += [f"free-free elastic modes kept (Hz, s = slosh): {modes}",
                 f"transient {study.duration:.3f} s at dt = {study.dt:.2e} s; mode "
                 "acceleration"]
+    summary += release_lines(study)
     data = {"vehicle": vehicle, "units": {"station": L, "moment": u.label("moment"),
                                           "force": u.force},
             "wind": wind,
@@ -88,9 +91,37 @@ def release_output(study: LaunchStudy, vehicle: str, out: Path) -> Output:
             "total_drag": study.wind.total_drag() if study.wind else None,
             "free_free_modes_hz": [float(f) for f in freqs], "mode_kinds": list(kinds),
             "dampings": list(study.dampings), "duration_s": study.duration,
-            "dt_s": study.dt, "starts": [s.name for s in study.starts], "envelope": rows}
+            "dt_s": study.dt, "starts": [s.name for s in study.starts],
+            "release": "sequential" if study.sequential else "simultaneous",
+            "liftoff_acceleration": study.liftoff_acceleration,
+            "releases": [{"time_s": ev.time, "travel": ev.travel, "supports": list(ev.names),
+                          "stations": list(ev.stations)} for ev in study.schedule],
+            "phases": [{"start_s": p.start, "end_s": p.end if np.isfinite(p.end) else None,
+                        "held_stations": list(p.held),
+                        "elastic_modes_hz": [float(f) for f in p.frequencies]}
+                       for p in study.phases],
+            "envelope": rows}
     return Output(f"{vehicle} -- launch in a wind (seed 001 sec. 5.2)", tuple(summary),
                   tuple(tables), (), (png,), tuple(files), data)
+
+
+def release_lines(study: LaunchStudy) -> list[str]:
+    """How the supports let go: the release times and supports, and on a rail the
+    modes of each phase."""
+    L = units_of(study.units).length
+    if not study.sequential:
+        names = ", ".join(n for ev in study.schedule for n in ev.names)
+        return [f"simultaneous release: every support ({names}) lets go at t = 0"]
+    acc = study.liftoff_acceleration
+    how = (f" at the lift-off acceleration (T - W) / m = {acc:.4g} {L}/s^2, t = "
+           "sqrt(2 travel / a)" if acc is not None else "")
+    out = [f"sequential release{how}: " + "; ".join(ev.describe(L) for ev in study.schedule)]
+    for p in study.phases:
+        held = (", ".join(f"x = {x:g}" for x in p.held) if p.held else "none (free-free)")
+        end = f"{p.end:.4g} s" if np.isfinite(p.end) else "end"
+        out.append(f"phase {p.start:.4g} s to {end}, held at {held}: elastic modes (Hz) "
+                   + ", ".join(f"{f:.3g}" for f in p.frequencies))
+    return out
 
 
 def envelope_to_vtu(study: LaunchStudy, path: Path) -> Path:
@@ -152,7 +183,7 @@ def plot_release(study: LaunchStudy, units: UnitSystem | None = None) -> Figure:
     z_lo, z_hi = min(study.dampings), max(study.dampings)
     r_lo = study.response(drag.name, z_lo)
     r_hi = study.response(drag.name, z_hi)
-    n = len(r_lo.coefficients)
+    n = r_lo.peak_moment.shape[0]  # N = 1..n free-free elastic modes
     div, unit = figures.scale_of(u, "moment", drag.moment, r_lo.peak_moment[-1])
     a.plot(x, np.abs(drag.moment[:, 1]) / div, "k", lw=2, label="pre-release |M|")
     kinds = study.free_modes.kind[study.system.elastic]

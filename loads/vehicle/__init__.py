@@ -33,6 +33,7 @@ from loads.vehicle.model import (
     Vehicle,
     launcher_of,
 )
+from loads.vehicle.examples import EXAMPLES, example_path
 from loads.vehicle.reader import load_vehicle, read_station_table
 
 __all__ = [
@@ -73,6 +74,11 @@ def default_vehicle() -> Vehicle:
 
 
 def vehicle_from(path: str | Path | None) -> Vehicle:
-    """The vehicle in ``path``, or the embedded default when ``path`` is None (what every
-    command does with its ``--vehicle`` option)."""
-    return default_vehicle() if path is None else load_vehicle(path)
+    """The vehicle in ``path``, the example vehicle of that name when no such file
+    exists (:mod:`loads.vehicle.examples`), or the embedded default when ``path`` is
+    None (what every command does with its ``--vehicle`` option)."""
+    if path is None:
+        return default_vehicle()
+    if not Path(path).exists() and str(path) in EXAMPLES:
+        return load_vehicle(example_path(str(path)))
+    return load_vehicle(path)

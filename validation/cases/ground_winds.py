@@ -145,7 +145,7 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
     v = default_vehicle()
     cfg = v.configuration("launcher")
     modes = cfg.modes(12)
-    lx, lh = v.launcher.x, v.launcher.height  # type: ignore[union-attr]
+    lx, lh = v.launcher.base, v.launcher.height  # type: ignore[union-attr]
     prof = WindProfile.uniform(v.units.seed_wind_speed)
     res = {m: analyse(cfg, modes, lx, lh, prof, v.units, method=m)
            for m in ("full", "diagonal", "miles")}
