@@ -11,7 +11,10 @@ Seed 001 sec. 5.3 (Fig. 21, eqs. 58-61). Conventions, set here once for the pack
   and an aft node ``a`` carries ``P = P_static + k (x_f - x_a) + c (v_f - v_a)``.
 
 A spring or dashpot may join any two nodes (it may span several masses, as the tank
-models do). The launcher spring ``K0`` sits under the base node.
+models do). The launcher spring ``K0`` sits under the base node. Instead of (or besides)
+dashpots a chain may carry classical modal damping (:class:`ModalDamping`, built by
+:func:`spring_mass.damping.calibrate_modal_damping`): one full damping matrix on the
+launcher and one off it.
 """
 
 from __future__ import annotations
@@ -49,6 +52,52 @@ class Dashpot:
 
 
 @dataclass(frozen=True)
+class ModalDamping:
+    """Classical (modal) damping matrices (N s/m), one per configuration: ``launcher``
+    acts while the base rests on (or is held to) the launcher, ``free`` off it. Two
+    matrices because a damping matrix built on the launcher modes also damps the
+    rigid-body translation, which has no physical dashpot once the missile has left;
+    ``free`` is built on the free-free elastic modes and leaves that motion undamped.
+
+    It is a model of the dissipation, not an element: its forces are not part of any
+    spring's reported load (the loads are recovered from the displacements, as for
+    modal damping in NASTRAN).
+
+    Attributes
+    ----------
+    launcher, free : (n, n) symmetric, positive semi-definite
+    zeta_launcher, zeta_free : (n,) the damping ratio of every mode of each
+        configuration (rigid-body mode: 0), in the modes' order
+    """
+
+    launcher: np.ndarray
+    free: np.ndarray
+    zeta_launcher: np.ndarray
+    zeta_free: np.ndarray
+
+    def __post_init__(self) -> None:
+        for label in ("launcher", "free", "zeta_launcher", "zeta_free"):
+            a = np.array(getattr(self, label), dtype=float)
+            if not np.all(np.isfinite(a)):
+                raise InputError(f"modal damping {label}", "non-finite entries",
+                                 "must be finite")
+            a.setflags(write=False)
+            object.__setattr__(self, label, a)
+        n = self.zeta_launcher.size
+        for label in ("launcher", "free"):
+            C = getattr(self, label)
+            if C.shape != (n, n) or not np.allclose(C, C.T, rtol=0.0,
+                                                    atol=1e-12 * np.abs(C).max()):
+                raise InputError(f"modal damping {label}", C.shape,
+                                 f"must be a symmetric ({n}, {n}) matrix")
+        if self.zeta_free.shape != (n,):
+            raise InputError("modal damping zeta_free", self.zeta_free.shape, f"must be ({n},)")
+
+    def matrix(self, config: str) -> np.ndarray:
+        return self.launcher if config == "launcher" else self.free
+
+
+@dataclass(frozen=True)
 class Chain:
     """Longitudinal spring-mass model of a vehicle.
 
@@ -63,6 +112,7 @@ class Chain:
     thrust_node : the node where the thrust acts (the engine mount).
     gravity : standard gravity in the model's units (no default: the core packages
         assume no unit system).
+    modal_damping : classical damping matrices added to the dashpots' (None: none).
     """
 
     mass: np.ndarray
@@ -75,6 +125,7 @@ class Chain:
     gravity: float
     dashpots: tuple[Dashpot, ...] = ()
     name: str = field(default="", compare=False)
+    modal_damping: ModalDamping | None = None
 
     def __post_init__(self) -> None:
         m = np.asarray(self.mass, dtype=float)
@@ -115,6 +166,9 @@ class Chain:
                              "must be finite and > 0")
         if not np.isfinite(g) or g < 0:
             raise InputError("gravity", self.gravity, "must be finite and >= 0")
+        if self.modal_damping is not None and self.modal_damping.zeta_launcher.size != n:
+            raise InputError("modal_damping", self.modal_damping.launcher.shape,
+                             f"must be ({n}, {n}) matrices, one row per node")
         m.setflags(write=False)
         x.setflags(write=False)
         object.__setattr__(self, "mass", m)
@@ -178,6 +232,17 @@ class Chain:
     def with_dashpots(self, dashpots: Sequence[Dashpot]) -> Chain:
         return replace(self, dashpots=tuple(dashpots))
 
+    def with_modal_damping(self, damping: ModalDamping | None) -> Chain:
+        return replace(self, modal_damping=damping)
+
+    def undamped(self) -> Chain:
+        """The same chain without dashpots or modal damping."""
+        return replace(self, dashpots=(), modal_damping=None)
+
+    @property
+    def is_damped(self) -> bool:
+        return bool(self.dashpots) or self.modal_damping is not None
+
     def index(self, name: str) -> int:
         try:
             return self.names.index(name)
@@ -204,8 +269,13 @@ class Chain:
             K = K + self._supports().ground_stiffness(self.n)
         return K
 
-    def damping(self) -> sparse.csr_array:
-        return _links(self.n, [(d.fwd, d.aft, d.damping) for d in self.dashpots])
+    def damping(self, config: str = "launcher") -> sparse.csr_array:
+        """Damping matrix in ``config`` ("launcher": on or held to the launcher, "free":
+        off it): the dashpots', plus the modal damping's of that configuration."""
+        C = _links(self.n, [(d.fwd, d.aft, d.damping) for d in self.dashpots])
+        if self.modal_damping is not None:
+            C = sparse.csr_array(C + self.modal_damping.matrix(config))
+        return C
 
     def _supports(self) -> Supports:
         return Supports(spring_dofs=np.array([self.base]),
@@ -236,7 +306,8 @@ class Chain:
         """Axial load ``k (x_f - x_a) [+ c (v_f - v_a)]`` of every spring, compression
         positive, for states ``x`` (and velocities ``v``) of shape (n_t, n); each
         dashpot acts in parallel with a spring and its force is added to that spring's
-        (with the spring's orientation)."""
+        (with the spring's orientation). Modal damping forces are not included (see
+        :class:`ModalDamping`)."""
         x = np.atleast_2d(x)
         f = np.array([s.fwd for s in self.springs])
         a = np.array([s.aft for s in self.springs])
@@ -250,8 +321,13 @@ class Chain:
             df = np.array([self.springs[i].fwd for i in idx])
             da = np.array([self.springs[i].aft for i in idx])
             c = np.array([d.damping for d in self.dashpots])
-            np.add.at(out.T, idx, ((v[:, df] - v[:, da]) * c).T)
+            # Each dashpot's force onto its spring by a 0/1 incidence product (exact:
+            # one term per dashpot, the others add zeros); np.add.at is slow on records.
+            onto = np.zeros((len(self.dashpots), len(self.springs)))
+            onto[np.arange(len(self.dashpots)), idx] = 1.0
+            out = out + ((v[:, df] - v[:, da]) * c) @ onto
         return out
+
 
     # --- modes -------------------------------------------------------------------
 

@@ -11,6 +11,15 @@ are as many independent dashpots as targets. The complex eigenvalues ``s`` of th
 system then give the true ratios ``-Re s / |s|``; their difference from the targets is
 the error of the small-damping approximation (it neglects the modal coupling by a
 damping matrix that is not proportional).
+
+Dashpots at fixed positions cannot reach every set of targets. The second model,
+:func:`calibrate_modal_damping`, always does: classical modal damping
+
+.. math:: C = M \Phi\, \mathrm{diag}(2 \zeta_n \omega_n)\, \Phi^T M,
+
+with the mass-normalized modes ``Phi`` (``Phi^T M Phi = I``), so that
+``Phi^T C Phi = diag(2 zeta_n omega_n)``: the modes stay uncoupled and the complex modes
+have exactly the ratios ``zeta_n``.
 """
 
 from __future__ import annotations
@@ -23,7 +32,7 @@ import numpy as np
 from scipy import linalg, optimize
 
 from fem.errors import InputError, ModelError
-from spring_mass.chain import Chain, Dashpot
+from spring_mass.chain import Chain, Dashpot, ModalDamping
 
 
 @dataclass(frozen=True)
@@ -74,9 +83,7 @@ def calibrate_dashpots(
         No pair, a pair joining a node to itself, a target outside [0, 1), or more
         targets than the model has elastic modes.
     """
-    z = np.asarray(zeta, float)
-    if z.ndim != 1 or z.size == 0 or not np.all(np.isfinite(z)) or np.any((z < 0) | (z >= 1)):
-        raise InputError("zeta", zeta, "needs one or more damping ratios in [0, 1)")
+    z = _ratios(zeta)
     pairs = [(int(f), int(a)) for f, a in pairs]
     if not pairs:
         raise InputError("pairs", pairs, "needs at least one dashpot position")
@@ -85,8 +92,7 @@ def calibrate_dashpots(
             raise InputError("pairs", (f, a), f"must join two different nodes in [0, {chain.n})")
     modes = chain.modes(config)
     r = modes.n_rigid
-    if z.size > chain.n - r:
-        raise InputError("zeta", z.size, f"asks for more modes than the {chain.n - r} elastic ones")
+    _check_count(z, chain.n - r)
     phi = modes.shapes[:, r:r + z.size]
     w = modes.omega[r:r + z.size]
     f_idx, a_idx = np.array(pairs).T
@@ -106,8 +112,9 @@ def calibrate_dashpots(
     if miss > 1e-3 * max(float(z.max()), 1e-12):
         raise ModelError(
             f"dashpots at these {len(pairs)} positions cannot give the damping ratios {z} "
-            f"(the best non-negative fit of eq. 59 gives {np.round(predicted, 5)}): add or "
-            "move dashpots, or ask for fewer or more consistent targets"
+            f"(the best non-negative fit of eq. 59 gives {np.round(predicted, 5)}): set "
+            f"[longitudinal] {DAMPING_MODEL_KEY} = \"modal\" to apply the ratios as modal "
+            "damping, or ask for fewer targets"
         )
     achieved = complex_damping(attach(c), config)[r:r + z.size]
     best = (np.max(np.abs(achieved - z)), c, achieved)
@@ -129,7 +136,8 @@ def calibrate_dashpots(
         warnings.warn(
             f"dashpot calibration reaches damping ratios {np.round(achieved, 5)} for targets "
             f"{z} (complex modes); the damping is too heavy or too non-proportional for "
-            "these dashpot positions", stacklevel=2)
+            f"these dashpot positions (set [longitudinal] {DAMPING_MODEL_KEY} = \"modal\" "
+            "to apply the ratios exactly as modal damping)", stacklevel=2)
     return DashpotCalibration(
         chain=attach(c),
         frequency=w / (2 * np.pi),
@@ -138,6 +146,110 @@ def calibrate_dashpots(
         achieved=achieved,
         constants=c,
     )
+
+
+#: The vehicle-file key (of ``[longitudinal]``) that chooses the damping model; the
+#: calibration's failure message names it.
+DAMPING_MODEL_KEY = "damping_model"
+
+
+def _ratios(zeta: Sequence[float]) -> np.ndarray:
+    z = np.asarray(zeta, float)
+    if z.ndim != 1 or z.size == 0 or not np.all(np.isfinite(z)) or np.any((z < 0) | (z >= 1)):
+        raise InputError("zeta", zeta, "needs one or more damping ratios in [0, 1)")
+    return z
+
+
+def _check_count(z: np.ndarray, n_elastic: int) -> None:
+    if z.size > n_elastic:
+        raise InputError("zeta", z.size, f"asks for more modes than the {n_elastic} elastic ones")
+
+
+@dataclass(frozen=True)
+class ModalDampingCalibration:
+    """Result of :func:`calibrate_modal_damping` (the fields of
+    :class:`DashpotCalibration` that apply).
+
+    Attributes
+    ----------
+    chain : the chain with the modal damping (and no dashpots)
+    frequency : (n_targets,) undamped frequencies of the targeted modes (Hz)
+    target : (n_targets,) requested damping ratios
+    achieved : (n_targets,) ratios of the damped complex modes of ``chain`` (equal to
+        the targets to round-off)
+    damping : the damping matrices the chain carries
+    """
+
+    chain: Chain
+    frequency: np.ndarray
+    target: np.ndarray
+    achieved: np.ndarray
+    damping: ModalDamping
+
+    @property
+    def approximation_error(self) -> np.ndarray:
+        """``achieved - target``: round-off only (classical damping is exact)."""
+        return self.achieved - self.target
+
+
+def calibrate_modal_damping(chain: Chain, zeta: Sequence[float],
+                            config: str = "launcher") -> ModalDampingCalibration:
+    """Classical modal damping that gives the first ``len(zeta)`` elastic modes of
+    ``config`` the ratios ``zeta`` exactly; it replaces the chain's dashpots.
+
+    Every elastic mode beyond the targets gets the last target ratio. A constant
+    extension is the usual choice of loads analysis (a flat damping table): it keeps
+    the high modes, which an instantaneous release excites, as lightly damped as the
+    targets, where stiffness-proportional damping (growing with frequency) would damp
+    them out and lower the release peaks unconservatively.
+
+    The chain carries one matrix on the launcher and one off it
+    (:class:`~spring_mass.chain.ModalDamping`): each is built on the modes of its own
+    configuration, elastic mode ``n`` of either with the ratio of target ``n`` (the
+    rigid-body mode of the free missile undamped: no force resists a rigid translation
+    in flight). The targets of ``config`` are exact; the other configuration gets the
+    same ratios mode by mode.
+
+    Parameters
+    ----------
+    chain : the longitudinal model.
+    zeta : target ratios of the first elastic modes of ``config``, each in [0, 1).
+    config : "launcher" (default, as :func:`calibrate_dashpots`) or "free".
+
+    Raises
+    ------
+    InputError
+        A target outside [0, 1), more targets than the model has elastic modes, or a
+        bad ``config``.
+
+    Example
+    -------
+    >>> from spring_mass.chain import Chain
+    >>> ch = Chain.build([("a", 0.0, 1.0), ("b", 1.0, 2.0)], [("a", "b", 1e4)], "b",
+    ...                  1e5, "b", gravity=9.80665)
+    >>> cal = calibrate_modal_damping(ch, [0.03])
+    >>> [round(float(v), 12) for v in complex_damping(cal.chain)]
+    [0.03, 0.03]
+    """
+    z = _ratios(zeta)
+    if config not in ("launcher", "free"):
+        raise InputError("config", config, "must be 'launcher' or 'free'")
+    both = {c: chain.modes(c) for c in ("launcher", "free")}
+    _check_count(z, chain.n - both[config].n_rigid)
+    matrices, ratios = {}, {}
+    for c, modes in both.items():
+        r = modes.n_rigid
+        per_mode = np.concatenate([np.zeros(r), z, np.full(chain.n - r - z.size, z[-1])])
+        MPhi = chain.mass[:, None] * modes.shapes
+        C = (MPhi * (2.0 * per_mode * modes.omega)) @ MPhi.T
+        matrices[c], ratios[c] = 0.5 * (C + C.T), per_mode
+    md = ModalDamping(matrices["launcher"], matrices["free"], ratios["launcher"],
+                      ratios["free"])
+    damped = chain.undamped().with_modal_damping(md)
+    r = both[config].n_rigid
+    achieved = complex_damping(damped, config)[r:r + z.size]
+    return ModalDampingCalibration(damped, both[config].frequency[r:r + z.size], z,
+                                   achieved, md)
 
 
 def _nonnegative_min_norm(A: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -162,10 +274,10 @@ def complex_damping(chain: Chain, config: str = "launcher") -> np.ndarray:
     pair of real poles ``s1, s2``, ``zeta = -(s1 + s2) / (2 sqrt(s1 s2)) >= 1``. The
     ``2 n_rigid`` poles of the rigid-body modes (zero, from the model) are set aside."""
     n = chain.n
-    if not chain.dashpots:
+    if not chain.is_damped:
         return np.zeros(n)
     K = chain.stiffness(launcher=config == "launcher").toarray()
-    C = chain.damping().toarray()
+    C = chain.damping(config).toarray()
     m = chain.mass
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-K / m[:, None], -C / m[:, None]]])
     s, V = linalg.eig(A)

@@ -188,15 +188,20 @@ def test_state_space_response_matches_direct_integration(fm):
         np.testing.assert_allclose(got, ref, atol=1e-6 * np.abs(ref).max(), err_msg=name)
 
 
-def test_mode_acceleration_converges_to_mode_displacement_with_many_modes(vehicle):
-    m = flight_model(vehicle, n_modes=40)
+@pytest.mark.parametrize(("liquid", "bound"), [("lumped", 1e-3), ("distributed", 5e-3)])
+def test_mode_acceleration_converges_to_mode_displacement_with_many_modes(vehicle, liquid,
+                                                                          bound):
+    m = flight_model(replace(vehicle, liquid=liquid), n_modes=40)
     r = gust_response(m, *GUST, duration=1.0, dt=0.002)
     x = 19.5  # stage-1 intertank, between the concentrated engine loads and the CG
     ma, md = r.at(x), r.at(x, "moment_displacement")
     peak = np.abs(ma).max()
     # With 40 modes the two sums agree: what is left is the static response of the modes
-    # above the 40th (above 300 Hz, far above the gust's band): within 1e-3 of the peak.
-    assert np.abs(ma - md).max() <= 1e-3 * peak
+    # above the 40th (above 300 Hz, far above the gust's band): within 1e-3 of the peak
+    # with the liquid lumped (its point inertia stiffens the tank sections' high modes),
+    # 2.5e-3 measured with the distributed liquid (it carries no rotary inertia of its
+    # own in the deep tanks, so more of the static response sits above mode 40)
+    assert np.abs(ma - md).max() <= bound * peak
     # Truncated to the first k modes of the same response, mode acceleration is much
     # closer to the 40-mode answer than mode displacement (seed sec. 3.6).
     md_modes, el = m.system.modes, m.system.elastic

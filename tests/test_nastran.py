@@ -22,6 +22,7 @@ from beams import StickModel, element
 from beams.assembly import assemble_model
 from beams.nastran import (
     JOINT_GRID0,
+    LINE_PBAR0,
     SLOSH_GRID0,
     read_back,
     section_map,
@@ -109,8 +110,11 @@ def test_default_vehicle_mass_properties_match_ours(tmp_path, bdf, vehicle, conf
     np.testing.assert_allclose(r.pitch_inertia, ours.pitch_inertia, rtol=RTOL_INERTIA)
     # The line inertia pyNastran leaves out is not round-off: it must be added.
     assert r.bar_line_inertia > 1e3 * RTOL_INERTIA * ours.pitch_inertia
+    # rhoI and the line masses' rotary inertia are lumped in CONM2 I33
+    lines = sum(m.rotary_per_length * m.length for m in model.line_masses)
     np.testing.assert_allclose(
-        r.rotary_inertia, np.sum(model.rhoI * np.diff(model.stations)), rtol=RTOL_MASS)
+        r.rotary_inertia, np.sum(model.rhoI * np.diff(model.stations)) + lines,
+        rtol=RTOL_MASS)
 
 
 # --- stiffness round trip ----------------------------------------------------------
@@ -119,9 +123,10 @@ def test_default_vehicle_mass_properties_match_ours(tmp_path, bdf, vehicle, conf
 def test_section_rigidities_round_trip_per_bay(tmp_path, bdf, vehicle):
     model = vehicle.configuration("launcher").model
     r = read_back(write_bdf(model, tmp_path / "v.bdf"))
+    n = len(model.EI)  # the bays' PBARs; the line-mass copies follow (their own test)
     for name in ("EI", "KAG", "EA", "rhoA"):
-        np.testing.assert_allclose(getattr(r, name), getattr(model, name), rtol=RTOL_SECTION,
-                                   err_msg=name)
+        np.testing.assert_allclose(getattr(r, name)[:n], getattr(model, name),
+                                   rtol=RTOL_SECTION, err_msg=name)
 
 
 def test_bar_elements_reproduce_our_element_stiffness(tmp_path, bdf, vehicle):
@@ -134,7 +139,9 @@ def test_bar_elements_reproduce_our_element_stiffness(tmp_path, bdf, vehicle):
     assert len(bars) == len(asm.mesh.length)
     ends = np.array([[n.get_position() for n in b.nodes_ref] for b in bars])
     length = np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)
-    bay = np.array([b.pid for b in bars]) - 1
+    # an element under a line mass has a copy of its bay's PBAR (LINE_PBAR0 + k) with
+    # the bay's section and the line mass as NSM; its bay is the copy's material's
+    bay = np.array([b.pid if b.pid <= LINE_PBAR0 else b.pid_ref.mid for b in bars]) - 1
     np.testing.assert_array_equal(bay, asm.mesh.bay)
     # Grid coordinates are printed to >= 12 digits on stations of at most 30 m.
     np.testing.assert_allclose(length, asm.mesh.length, rtol=0, atol=1e-12 * 30)

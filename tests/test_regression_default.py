@@ -85,8 +85,21 @@ def test_ground_wind(vehicle):
 
 
 def test_thrust(vehicle):
-    st = release_study(vehicle)
+    # the baseline read the maxima on the samples of a fine step: the sampled method
+    # reproduces it; the default now finds the exact peaks between samples, checked
+    # against it below
+    st = release_study(vehicle, method="sampled")
     rows = st.rows()
+    exact = release_study(vehicle).rows()
+    for case in "ABCD":
+        # at the scale of the case's largest spring load (the convention of this file):
+        # never below a sample but for the two propagations' round-off (2e-8 measured
+        # against a fine reference, 1e-7 allowed); above it by the fine step's sampling
+        # error (6.8e-5 measured, 1e-4 allowed)
+        scale = max(abs(b.max_compression[case]) for b in rows)
+        for a, b in zip(exact, rows):
+            assert a.max_compression[case] >= b.max_compression[case] - 1e-7 * scale
+            assert a.max_compression[case] - b.max_compression[case] <= 1e-4 * scale
     old = BASE["thrust"]["table"]
     assert [r.spring for r in rows] == [r["spring"] for r in old]
     for case in "ABCD":

@@ -290,21 +290,31 @@ def test_modes_above_n_modes_are_named(vehicle):
 
 
 def test_coarse_sample_rate_warns_and_leaves_out_modes_above_nyquist(vehicle, tmp_path):
-    # 100 samples/s: Nyquist 50 Hz drops mode 12 (61.9 Hz), and 49.5 Hz (mode 11) gets
+    # A Nyquist frequency between modes 11 and 12 drops mode 12, and mode 11 gets about
     # 2 samples per cycle: a UserWarning naming the option in all three spellings and the
-    # default rate for these modes and pulse (1860 samples/s).
+    # default rate for these modes and pulse.
+    from loads.analyses.shock import sample_rate_for
+
+    # the rate the message must name: the default for the 12 modes asked and the pulse
+    twelve = vehicle.configuration("launcher", 0.0).modes(12)
+    enough = sample_rate_for(twelve, 0.5)
+    # a whole Nyquist frequency between modes 11 and 12; an even rate puts a whole number
+    # of samples in a 0.5 s pulse
+    nyquist = float(np.floor(twelve.frequency[10:12].mean()))
+    assert twelve.frequency[10] < nyquist < twelve.frequency[11]
+    rate = 2 * nyquist
     with pytest.warns(UserWarning) as caught:
-        r = shock_analysis(vehicle, sample_rate=100.0)
+        r = shock_analysis(vehicle, sample_rate=rate, duration=0.5)
     (w,) = [c for c in caught if issubclass(c.category, shock.UndersampledWarning)]
     text = str(w.message)
     for part in ("--sample-rate on `shock`", "--shock-sample-rate on `report`",
-                 "sample_rate in [analysis.shock]", "1860 samples/s is enough"):
+                 "sample_rate in [analysis.shock]", f"{enough:.6g} samples/s is enough"):
         assert part in text
     assert r.modes.n == 11
     nyq = [n for n in r.notes if "Nyquist" in n]
-    assert nyq == [f"mode 12 ({vehicle.configuration('launcher', 0.0).modes(12).frequency[11]:.3g}"
-                   " Hz) left out: above the record's Nyquist frequency 50 Hz (sample_rate ="
-                   " 100 samples/s; 1860 keeps them: --sample-rate on `shock`, "
+    assert nyq == [f"mode 12 ({twelve.frequency[11]:.3g} Hz) left out: above the record's "
+                   f"Nyquist frequency {nyquist:g} Hz (sample_rate = {rate:g} samples/s; "
+                   f"{enough:.6g} keeps them: --sample-rate on `shock`, "
                    "--shock-sample-rate on `report`, sample_rate in [analysis.shock])"]
     assert text in r.notes
     # the bound still holds on what was kept, and the presenter prints the notes

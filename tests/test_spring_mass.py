@@ -270,3 +270,141 @@ def test_default_output_step_resolves_the_highest_mode():
     tr = simulate(ch, ThrustCurve.raised_cosine(1.2 * ch.weight, 0.2), Release(time=0.3), 0.4)
     assert np.median(np.diff(tr.t)) == pytest.approx(resolving_step(ch), rel=1e-6)
     np.testing.assert_allclose(tr.load_factor[0], 1.0)  # at rest on the pad
+
+
+# --- method "peaks": coarse output, exact peaks between samples (issue 13) ---------------
+
+
+def calibrated_rod(n=10, targets=3):
+    return calibrate_dashpots(rod(n), [(i, i + 1) for i in range(n - 1)], [0.02] * targets,
+                              refine=6).chain
+
+
+@pytest.mark.parametrize("damping", ["dashpots", "modal"])
+@pytest.mark.parametrize("level", [0.5, 1.2])
+def test_peaks_method_matches_the_fine_stepping_method(damping, level):
+    """Release below the weight (lift-off later) and above it (lift-off at release).
+    Reference: today's stepping method at 1/64 of its default step (1280 samples per
+    period of the highest mode), whose sampled crests read low by at most
+    1 - cos(pi / 1280) = 3e-6 of a crest carried by the highest mode alone (measured
+    2e-8 here, the lower modes carrying the peaks). Hence 1e-6 of the peak; and the
+    exact peaks can never lie below a sample of the same solution (1e-12: round-off)."""
+    from spring_mass.damping import calibrate_modal_damping
+    from spring_mass.transient import resolving_step
+
+    ch = (calibrated_rod() if damping == "dashpots"
+          else calibrate_modal_damping(rod(10), [0.02] * 3).chain)
+    curve = ThrustCurve.raised_cosine(1.4 * ch.weight, 0.3)
+    release = Release(thrust=level * ch.weight)
+    new = simulate(ch, curve, release, 1.0, method="peaks")
+    ref = simulate(ch, curve, release, 1.0, dt=resolving_step(ch) / 64)
+    assert new.liftoff_times[0] == pytest.approx(ref.liftoff_times[0], abs=1e-12)
+    comp, _ = ref.max_compression(after=ref.release_time)
+    tens, _ = ref.max_tension(after=ref.release_time)
+    peak = np.abs(comp).max()
+    assert np.max(np.abs(new.peaks.compression - comp)) < 1e-6 * peak
+    assert np.max(np.abs(new.peaks.tension - tens)) < 1e-6 * peak
+    assert np.all(new.peaks.compression >= comp - 1e-12 * peak)
+    assert np.all(new.peaks.tension >= tens - 1e-12 * peak)
+    # the output is coarse: 4 samples per period of the highest mode instead of 20
+    assert len(new.t) < 0.3 * len(simulate(ch, curve, release, 1.0).t)
+
+
+def test_peaks_of_a_two_mass_missile_under_a_raised_cosine_build_up():
+    """Free two-mass missile (m_f fwd, m_a aft, spring k; no gravity, released at t = 0)
+    with a thrust T(t) = T0 (1 - cos(Omega t)) / 2 on the aft mass up to t_r = pi /
+    Omega, then T0. The spring load P = k (x_f - x_a) obeys (subtract the two equations
+    of motion, m_f x_f'' = -P and m_a x_a'' = P - T):
+
+        P'' + w^2 P = w^2 beta T,   w^2 = k (1/m_f + 1/m_a),  beta = m_f / (m_f + m_a),
+
+    from rest. With y = P / beta, during the rise (particular solutions of the constant
+    and the cosine, homogeneous part fixed by y(0) = y'(0) = 0)
+
+        y = T0/2 [1 - (w^2 cos(Omega t) - Omega^2 cos(w t)) / (w^2 - Omega^2)],
+
+    so at t_r (cos(Omega t_r) = -1, sin(Omega t_r) = 0)
+
+        y(t_r) - T0 = T0/2 [(w^2 + Omega^2 cos(w t_r)) / (w^2 - Omega^2) - 1],
+        y'(t_r) = -T0/2 Omega^2 w sin(w t_r) / (w^2 - Omega^2),
+
+    and after it y oscillates about T0 with amplitude
+    a = sqrt((y(t_r) - T0)^2 + (y'(t_r) / w)^2): the peak is P = beta (T0 + a), reached
+    within one period after t_r (the rise stays below it: checked on the closed form).
+    The thrust table has 2049 points: its chord error T0 (pi/2048)^2 / 16 = 1.5e-7 T0
+    moves the peak by at most about twice that (dynamic factor <= 2), so 1e-6 of it."""
+    mf, ma, k, T0, t_r = 300.0, 700.0, 1e6, 5e4, 0.1
+    ch = Chain.build([("f", 0.0, mf), ("a", 1.0, ma)], [("f", "a", k)], base="a",
+                     launcher_stiffness=1e8, thrust_node="a", gravity=0.0)
+    w, W = np.sqrt(k * (1 / mf + 1 / ma)), np.pi / t_r
+    beta = mf / (mf + ma)
+    y_r = 0.5 * T0 * (1 + (w**2 + W**2 * np.cos(w * t_r)) / (w**2 - W**2))
+    v_r = -0.5 * T0 * W**2 * w * np.sin(w * t_r) / (w**2 - W**2)
+    peak = beta * (T0 + np.hypot(y_r - T0, v_r / w))
+    t = np.linspace(0.0, t_r, 20001)
+    rise = beta * 0.5 * T0 * (1 - (w**2 * np.cos(W * t) - W**2 * np.cos(w * t)) / (w**2 - W**2))
+    assert rise.max() < peak
+    curve = ThrustCurve.raised_cosine(T0, t_r, points=2049)
+    tr = simulate(ch, curve, Release(time=0.0), duration=t_r + 2 * (2 * np.pi / w),
+                  method="peaks")
+    assert tr.peaks.compression[0] == pytest.approx(peak, rel=1e-6)
+
+
+def test_exact_peak_between_samples_against_a_dense_evaluation():
+    """The peak found between coarse samples against the same exact propagation sampled
+    1000 times more densely (today's method at dt / 1000): the dense maximum may read
+    low by (pi/2 / 1000)^2 / 2 = 1.2e-6 of a crest at most (4 samples per period, so a
+    dense step is a 1/4000 period), never high (the reported peak's own bound is below
+    1e-12 of it)."""
+    ch = calibrated_rod(6, targets=2)
+    curve = ThrustCurve.raised_cosine(1.3 * ch.weight, 0.05)
+    new = simulate(ch, curve, Release(thrust=1.2 * ch.weight), 0.4, method="peaks")
+    dt = float(np.median(np.diff(new.t)))
+    dense = simulate(ch, curve, Release(thrust=1.2 * ch.weight), 0.4, dt=dt / 1000)
+    comp, _ = dense.max_compression(after=dense.release_time)
+    peak = np.abs(new.peaks.compression).max()
+    assert np.all(new.peaks.bound < 1e-12 * peak)
+    assert np.all(comp <= new.peaks.compression + 1e-12 * peak)
+    assert np.all(comp >= new.peaks.compression - 1.2e-6 * peak)
+    # The coarse samples alone miss the crests by far more than that: the test can fail.
+    coarse, _ = new.max_compression(after=new.release_time)
+    assert np.max(new.peaks.compression - coarse) > 1e-4 * peak
+
+
+def test_modal_damping_gives_the_target_ratios_exactly():
+    """Classical damping C = M Phi diag(2 zeta w) Phi^T M: the complex modes keep the
+    undamped shapes and have exactly the ratios (eigenvalue round-off, 1e-9); beyond the
+    targets the last ratio; off the launcher the free-free elastic modes get the same
+    list and the rigid translation none (C 1 = 0 to round-off)."""
+    from spring_mass.damping import calibrate_modal_damping
+
+    targets = [0.02, 0.05, 0.01]
+    cal = calibrate_modal_damping(rod(12), targets)
+    np.testing.assert_allclose(cal.achieved, targets, rtol=1e-9)
+    z = complex_damping(cal.chain, "launcher")
+    np.testing.assert_allclose(z, targets + [0.01] * 9, rtol=1e-9)
+    zf = complex_damping(cal.chain, "free")
+    assert zf[0] == 0.0
+    np.testing.assert_allclose(zf[1:], targets + [0.01] * 8, rtol=1e-9)
+    C = cal.chain.damping("free").toarray()
+    assert np.abs(C @ np.ones(12)).max() < 1e-9 * np.abs(C).max()
+    assert not cal.chain.dashpots  # it replaces them
+    with pytest.raises(InputError, match="more modes"):
+        calibrate_modal_damping(rod(4), [0.01] * 5)
+    with pytest.raises(InputError, match="zeta"):
+        calibrate_modal_damping(rod(4), [1.2])
+
+
+def test_dashpot_failure_names_the_damping_model_key():
+    with pytest.raises(ModelError, match=r'\[longitudinal\] damping_model = "modal"'):
+        calibrate_dashpots(rod(20), [(i, i + 1) for i in range(19)], [0.02, 0.0])
+
+
+def test_method_is_checked_before_computing():
+    from spring_mass.transient import release_from_hold
+
+    with pytest.raises(InputError, match="method"):
+        simulate(rod(4), ThrustCurve.raised_cosine(1e6, 1.0), Release(time=0.1), 1.0,
+                 method="fast")
+    with pytest.raises(InputError, match="method"):
+        release_from_hold(rod(4), 2 * rod(4).weight, 1.0, method="ivp")

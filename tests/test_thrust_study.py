@@ -15,9 +15,8 @@ pytestmark = pytest.mark.filterwarnings("ignore::fem.CoarseStepWarning")
 
 @pytest.fixture(scope="module")
 def study():
-    # dt = 2e-4 s keeps the test fast; the peak-sampling error it adds is bounded in
-    # the D check below (the CLI default resolves the highest mode 20 times per period).
-    return release_study(default_vehicle(), dt=2e-4)
+    # The default method: exact peaks between samples on the coarse default grid.
+    return release_study(default_vehicle())
 
 
 def test_longitudinal_model_describes_the_same_missile():
@@ -40,14 +39,28 @@ def test_case_order_matches_the_seed(study):
 
 def test_case_d_approaches_the_step_load_on_the_free_missile(study):
     """Released after the transients died out, the missile sees a step T - W on the
-    free-free model. Residual transients are ~3e-5 and sampling at 2e-4 s can misread
-    a 2 kHz crest, so 2e-3 of the peak is the bound (measured 2e-4 at dt = 1e-4)."""
+    free-free model. Both peaks are exact between samples, so what remains is the
+    residual build-up transients (~3e-5 of the peak at the settling time): 1e-4."""
     D = study.cases[3].max_compression
     ref = study.step_reference
-    assert np.max(np.abs(D - ref)) < 2e-3 * np.max(np.abs(ref))
+    assert np.max(np.abs(D - ref)) < 1e-4 * np.max(np.abs(ref))
     # The uncoupled modal solution misses the damping coupling by a few percent: report
     # it, but it must still be close.
     assert np.max(np.abs(study.step_modal - ref)) < 0.05 * np.max(np.abs(ref))
+
+
+def test_sampled_method_reads_the_peaks_low_by_its_sampling_error(study):
+    """Today's method (fine steps, maxima on the samples) on case B at dt = 2e-4 s: a
+    crest of the 2.08 kHz top mode sampled every 2e-4 s can read low by up to
+    1 - cos(pi f dt) = 0.37 of that mode's share; the peaks come mostly from the low
+    modes (measured 1e-3), so 1e-2 of the peak, and never above the exact peaks (1e-12,
+    round-off: the same exact solution)."""
+    old = release_study(default_vehicle(), method="sampled", dt=2e-4)
+    exact, sampled = study.cases[1].max_compression, old.cases[1].max_compression
+    peak = np.abs(exact).max()
+    assert np.all(sampled <= exact + 1e-12 * peak)
+    assert np.max(exact - sampled) < 1e-2 * peak
+    assert old.cases[1].transient.peaks is None and study.cases[1].transient.peaks is not None
 
 
 def test_lift_off_of_case_a_when_the_launcher_unloads(study):

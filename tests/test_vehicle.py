@@ -1,5 +1,6 @@
 """Vehicle files, the default vehicle and its configurations."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -49,7 +50,19 @@ def test_slosh_attachments_come_from_the_tank_analog(vehicle):
     assert sl.x == pytest.approx(tank.bottom - an.slosh_height[0], rel=1e-12)
     assert sl.mass == pytest.approx(an.slosh_mass[0], rel=1e-12)
     assert sl.stiffness == pytest.approx(an.stiffness[0], rel=1e-12)
-    fixed = next(m for m in c.model.masses if m.name == f"{tank.name} fixed liquid")
+    # the fixed liquid, spread along the tank (the default): its line masses carry the
+    # analog's fixed mass, CG and pitch inertia about that CG
+    lines = [m for m in c.model.line_masses if m.name.startswith(f"{tank.name} fixed liquid")]
+    m0 = sum(m.mass for m in lines)
+    cg = sum(m.mass * (m.x0 + m.x1) / 2 for m in lines) / m0
+    inertia = sum(m.mass * (m.length**2 / 12 + ((m.x0 + m.x1) / 2 - cg) ** 2)
+                  + m.rotary_per_length * m.length for m in lines)
+    assert m0 + sl.mass == pytest.approx(left, rel=1e-12)
+    assert cg == pytest.approx(tank.bottom - an.fixed_height, rel=1e-12)
+    assert inertia == pytest.approx(an.fixed_inertia, rel=1e-12)
+    # lumped: one point mass with that inertia
+    lumped = replace(vehicle, liquid="lumped").configuration("flight", 60.0)
+    fixed = next(m for m in lumped.model.masses if m.name == f"{tank.name} fixed liquid")
     assert fixed.inertia == pytest.approx(an.fixed_inertia, rel=1e-12)
     assert fixed.mass + sl.mass == pytest.approx(left, rel=1e-12)
 

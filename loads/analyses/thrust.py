@@ -102,21 +102,34 @@ def release_study(vehicle: Vehicle, options: ThrustOptions | None = None,
     """Run cases A-D on the vehicle's longitudinal model.
 
     Options (:class:`~loads.options.ThrustOptions`; default the vehicle's
-    ``[analysis.thrust]``): the release thrust fractions of cases A and B; ``dt``, the
-    output interval on which maxima are taken, default a twentieth of the period of the
-    chain's highest mode (an instantaneous release excites every mode, and a peak sampled
-    20 times per period is read within 1 - cos(pi/20) = 1.2 %); ``post_release``, the
-    time simulated after release, default 10 periods of the first free-free axial mode.
+    ``[analysis.thrust]``): the release thrust fractions of cases A and B; ``method``,
+    "peaks" (default: exact propagation on a coarse output grid, the exact peak of every
+    spring load between samples) or "sampled" (the fine-step propagation with maxima
+    read on the samples); ``dt``, the output interval, default an eighth ("peaks") or a
+    twentieth ("sampled") of the period of the chain's highest mode (an instantaneous
+    release excites every mode: sampled 20 times per period a crest is read within
+    1 - cos(pi/20) = 1.2 %; with "peaks" the interval only sets the output's
+    resolution); ``post_release``, the time simulated after release, default 10 periods
+    of the first free-free axial mode.
     """
     opts = merged(options or vehicle.options(ThrustOptions), overrides)
-    damped = longitudinal_model(vehicle)
-    dt = resolving_step(damped.chain) if opts.dt is None else opts.dt
+    return release_cases(longitudinal_model(vehicle), opts, vehicle.units)
+
+
+def release_cases(model: LongitudinalModel, options: ThrustOptions | None = None,
+                  units: UnitSystem | None = None) -> ReleaseStudy:
+    """Cases A-D of :func:`release_study` on a longitudinal model (a chain, its damping
+    calibration and thrust curve), e.g. one built without a vehicle file."""
+    opts = options or ThrustOptions()
+    damped = model
+    method = "peaks" if opts.method == "peaks" else "exact"
+    dt = opts.dt
     post = opts.post_release
     if post is None:
         f1 = damped.chain.modes("free", min(2, damped.chain.n)).frequency[-1]
         post = 10.0 / f1
     low, mid = opts.low_release, opts.intermediate_release
-    undamped = damped.chain.with_dashpots(())
+    undamped = damped.chain.undamped()
     curve = damped.thrust
     full, weight = curve.full, damped.chain.weight
     settle = _settling_time(damped)
@@ -146,13 +159,22 @@ def release_study(vehicle: Vehicle, options: ThrustOptions | None = None,
         t_rel = release.instant(curve)
         # Case A waits on the launcher until the thrust exceeds the weight.
         t_go = max(t_rel, curve.time_at(weight)) if curve.full > weight else t_rel
-        tr = simulate(chain, curve, release, duration=t_go + post, dt=dt)
-        comp, _ = tr.max_compression(after=tr.release_time)
-        tens, _ = tr.max_tension(after=tr.release_time)
+        tr = simulate(chain, curve, release, duration=t_go + post, dt=dt, method=method)
+        comp, tens = _post_release_extremes(tr)
         cases.append(ReleaseCase(name, text, tr, comp, tens))
-    exact = release_from_hold(damped.chain, full, post, dt)
-    return ReleaseStudy(damped, tuple(cases), exact.max_compression()[0],
-                        step_modal(damped.chain, full, dt, post), vehicle.units, opts)
+    exact = release_from_hold(damped.chain, full, post, dt, method=method)
+    # The modal reference reads its maxima on samples: at the fine step either way.
+    dt_modal = resolving_step(damped.chain) if dt is None else dt
+    return ReleaseStudy(damped, tuple(cases), _post_release_extremes(exact)[0],
+                        step_modal(damped.chain, full, dt_modal, post), units, opts)
+
+
+def _post_release_extremes(tr: Transient) -> tuple[np.ndarray, np.ndarray]:
+    """Max compression and max tension of every spring from the release on: the exact
+    peaks where the method found them, else the maxima on the output instants."""
+    if tr.peaks is not None:
+        return tr.peaks.compression, tr.peaks.tension
+    return tr.max_compression(after=tr.release_time)[0], tr.max_tension(after=tr.release_time)[0]
 
 
 def _settling_time(model: LongitudinalModel) -> float:

@@ -46,11 +46,14 @@ def nastran_output(vehicle: Vehicle, options: NastranOptions, out: Path) -> Outp
              "relative_difference": (b - a) / a} for q, un, a, b in pairs]
     table_csv = write_table_csv(out / f"{stem}_mass_properties.csv", rows)
     m = cfg.model
-    diffs = {"EI": _max_rel(r.EI, m.EI), "rhoA": _max_rel(r.rhoA, m.rhoA)}
+    # the bays' own PBARs come first (ids 1..n); copies with NSM for the elements under
+    # line masses follow (beams.nastran.LINE_PBAR0): compared per bay
+    n = len(m.EI)
+    diffs = {"EI": _max_rel(r.EI[:n], m.EI), "rhoA": _max_rel(r.rhoA[:n], m.rhoA)}
     finite = np.isfinite(m.KAG)
-    diffs["KAG"] = _max_rel(r.KAG[finite], m.KAG[finite]) if finite.any() else 0.0
+    diffs["KAG"] = _max_rel(r.KAG[:n][finite], m.KAG[finite]) if finite.any() else 0.0
     if m.EA is not None:
-        diffs["EA"] = _max_rel(r.EA, m.EA)
+        diffs["EA"] = _max_rel(r.EA[:n], m.EA)
     table = Table("mass properties, ours beside the deck's (read back with pyNastran "
                   "read_bdf)",
                   (Column("quantity"), Column("unit"), Column("ours", fmt=".10g"),

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from loads.vehicle.configuration import Configuration, configuration
 from loads.vehicle.control import Actuator, ControlSystem
+from loads.vehicle.examples import EXAMPLES, example_path
 from loads.vehicle.model import (
     Fin,
     JointItem,
@@ -33,7 +34,6 @@ from loads.vehicle.model import (
     Vehicle,
     launcher_of,
 )
-from loads.vehicle.examples import EXAMPLES, example_path
 from loads.vehicle.reader import load_vehicle, read_station_table
 
 __all__ = [

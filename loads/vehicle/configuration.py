@@ -27,8 +27,8 @@ from typing import TYPE_CHECKING, get_args
 import numpy as np
 
 from beams import StickModel
-from beams.modes import Modes
 from beams.liquid import distributed_liquid
+from beams.modes import Modes
 from beams.slosh import cylindrical_tank_slosh
 from fem import checks
 from fem.errors import InputError

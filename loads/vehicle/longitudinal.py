@@ -15,7 +15,10 @@ so that both describe one missile:
 * the launcher spring ``K_0`` (``[launcher] axial``) under the node at the launcher
   station, the thrust on the node at the stage-1 gimbal;
 * dashpots between neighbouring structural nodes, calibrated so that the first launcher
-  modes get the ``[longitudinal] damping`` ratios (refined by complex modes).
+  modes get the ``[longitudinal] damping`` ratios (refined by complex modes), or with
+  ``damping_model = "modal"`` classical modal damping at those ratios (exact; for the
+  chains whose dashpots cannot reach them);
+* solid grains: their mass goes to the nodes like the structure's.
 """
 
 from __future__ import annotations
@@ -28,7 +31,12 @@ import numpy as np
 from fem.errors import InputError
 from loads.vehicle import Vehicle
 from spring_mass.chain import Chain
-from spring_mass.damping import DashpotCalibration, calibrate_dashpots
+from spring_mass.damping import (
+    DashpotCalibration,
+    ModalDampingCalibration,
+    calibrate_dashpots,
+    calibrate_modal_damping,
+)
 from spring_mass.tanks import simple_cylinder
 from spring_mass.thrust import ThrustCurve
 
@@ -38,7 +46,7 @@ class LongitudinalModel:
     """The chain of a vehicle at lift-off, its dashpot calibration and thrust curve."""
 
     chain: Chain
-    calibration: DashpotCalibration | None
+    calibration: DashpotCalibration | ModalDampingCalibration | None
     thrust: ThrustCurve
 
 
@@ -133,7 +141,11 @@ def longitudinal_model(vehicle: Vehicle, damped: bool = True) -> LongitudinalMod
     if not damped or not lon.damping:
         return LongitudinalModel(chain, None, curve)
     structural = [(i, i + 1) for i in range(len(nodes) - 1)]
-    cal = calibrate_dashpots(chain, structural, lon.damping, refine=6)
+    cal: DashpotCalibration | ModalDampingCalibration
+    if lon.damping_model == "modal":
+        cal = calibrate_modal_damping(chain, lon.damping)
+    else:
+        cal = calibrate_dashpots(chain, structural, lon.damping, refine=6)
     return LongitudinalModel(cal.chain, cal, curve)
 
 

@@ -428,8 +428,9 @@ class TrajectoryInput:
     or computed (a planar point-mass ascent from the stages' thrust and propellant: the
     launch line ``launch_angle`` degrees from the horizontal held until
     ``pitch_over_time``, a kick of ``pitch_over_angle`` degrees, then a gravity turn
-    (no kick: the launch line is held, a straight climb), with drag ``C_D`` (constant, or a table against Mach) on
-    ``reference_area`` (None: the largest diameter's disc) in the standard atmosphere).
+    (no kick: the launch line is held, a straight climb), with drag ``C_D`` (constant, or
+    a table against Mach) on ``reference_area`` (None: the largest diameter's disc) in
+    the standard atmosphere).
     """
 
     time: tuple[float, ...] = ()

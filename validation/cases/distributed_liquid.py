@@ -144,10 +144,11 @@ liquid is now spread along the tank as line masses (`beams.liquid`) with exactly
 mass, CG and pitch inertia of the slosh analog's fixed mass; the lumped form (one point
 mass with that inertia) stays available as `[vehicle] liquid = "lumped"`.
 
-Convergence (top table): a uniform 30 m free-free beam (EI 1e10 N m^2, 300 kg/m) with a
-7.5 m LOX tank (Timoshenko, KAG 2e9 N), first bending frequency (Hz) with the line masses at increasing elements
-per bay, against an independent reference that writes the same liquid into the station
-table as bay mass over 40 bays per metre; the lumped form in the last column.
+Convergence (top table): a uniform 30 m free-free beam (EI 1e10 N m^2, KAG 2e9 N, 300
+kg/m) with a 7.5 m LOX tank, first bending frequency (Hz) with the line masses at
+increasing elements per bay, against an independent reference that writes the same
+liquid into the station table as bay mass over 40 bays per metre; the lumped form in the
+last column.
 
 History (bottom table and figure): the default vehicle's first three bending
 frequencies through the stage-1 burn. From 0 to 100 s the first rises by

@@ -5,6 +5,7 @@ the exact direct solution of the whole model."""
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,12 @@ FORWARD = 20.0   # m: stations forward of this are "away from the base" (2/3 of 
 
 
 def run(fast: bool = False, figures: Path | None = None) -> Section:
-    vehicle = default_vehicle()
+    # The seed's modal-truncation claims are checked on the lumped liquid: with the
+    # distributed liquid (the default) the deep tanks' liquid carries no rotary inertia
+    # of its own, so an abrupt load (the release, a side-force step) drives 100-900 Hz
+    # modes through it and truncation converges far more slowly (validation case
+    # "Distributed vs lumped liquid", where both are shown)
+    vehicle = replace(default_vehicle(), liquid="lumped")
     cfg = vehicle.configuration("launcher")
     # runs zeta = 0 and ZETA
     study = launch_in_wind(vehicle, n_modes=N_MODES, zeta=ZETA, constrained_modes=2,
@@ -89,7 +95,8 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
     w = study.wind
     assert w is not None
     text = f"""
-The default vehicle stands on its launcher in a steady wind ({w.describe("m")}, C_D
+The default vehicle (its tanks' liquid lumped, see the distributed-liquid case) stands
+on its launcher in a steady wind ({w.describe("m")}, C_D
 {w.drag_coefficient:g}, launcher base {vehicle.launcher.height if vehicle.launcher else 0:g} m
 above the ground; total drag {w.total_drag() / 1e3:.2f} kN), bent by the drag with
 gravity's beam-column effect. At release it is free-free with the drag still acting and

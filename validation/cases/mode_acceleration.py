@@ -4,6 +4,7 @@ vehicle under a concentrated engine side force, against the exact direct solutio
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +25,12 @@ COUNTS = (4, 5, 6, 8, 12, 16, 24)    # elastic modes (the first 4 are slosh)
 
 
 def run(fast: bool = False, figures: Path | None = None) -> Section:
-    vehicle = default_vehicle()
+    # The seed's modal-truncation claims are checked on the lumped liquid: with the
+    # distributed liquid (the default) the deep tanks' liquid carries no rotary inertia
+    # of its own, so an abrupt load (the release, a side-force step) drives 100-900 Hz
+    # modes through it and truncation converges far more slowly (validation case
+    # "Distributed vs lumped liquid", where both are shown)
+    vehicle = replace(default_vehicle(), liquid="lumped")
     cfg = vehicle.configuration("launcher")
     model = cfg.model.free()   # lift-off stack, no supports, no axial load
     gimbal = vehicle.stage_at(0.0).gimbal
@@ -88,9 +94,10 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
     text = f"""
 A lateral side force of {SIDE_FORCE / 1e3:g} kN at the stage-1 gimbal (x = {gimbal} m),
 built up over {RISE * 1e3:g} ms (1 - cos) and then held, acts on the lift-off stack of
-the default vehicle flying free (no supports, no axial load), {ZETA:g} damping in every
-mode. The exact answer is the direct solution of the whole model: its first-order state
-space integrated by `scipy.signal.lsim` (no modes; validation/reference/state_space.py).
+the default vehicle (liquid lumped) flying free (no supports, no axial load),
+{ZETA:g} damping in every mode. The exact answer is the direct solution of the whole
+model: its first-order state space integrated by `scipy.signal.lsim` (no modes;
+validation/reference/state_space.py).
 Mode acceleration with every one of the {n_dof - 2} elastic modes reproduces it to
 round-off, which checks the recovery (static part with inertia relief, modal loads, the
 damping term of seed eq 24). Then the moment error with the first N modes, max over time
