@@ -20,7 +20,7 @@ from fem import checks
 from fem.errors import MISSING, InputError
 from loads.environment.atmosphere import atmosphere
 from loads.environment.flight_condition import FlightCondition
-from loads.environment.trajectory import Drag, Launch, Trajectory, ascent
+from loads.environment.trajectory import Drag, Trajectory, ascent
 from loads.environment.trajectory import Phase as AscentPhase
 from loads.vehicle.model import Vehicle, item_label
 
@@ -107,8 +107,7 @@ def _trajectory(vehicle: Vehicle) -> Trajectory:
     area = spec.reference_area or float(np.pi * vehicle.table.diameter.max() ** 2 / 4)
     drag = Drag(area, spec.drag_cd, spec.drag_mach) if spec.drag_mach else Drag(
         area, spec.drag_coefficient)
-    launch = Launch(spec.launch_angle, spec.pitch_over_angle, spec.pitch_over_time,
-                    launch_altitude=spec.launch_altitude)
+    launch = spec.launch()
     last = max(s.burnout for s in vehicle.stages)
     end = spec.end_time or 1.1 * last
     path = ascent(ascent_phases(vehicle), vehicle.configuration("flight", 0.0).mass, drag,

@@ -25,6 +25,7 @@ import numpy as np
 from fem import checks
 from fem.errors import MISSING, InputError
 from loads.environment.flight_condition import FlightCondition
+from loads.environment.trajectory import Launch
 from loads.options import Options
 from loads.units import SI, UnitSystem
 from loads.vehicle.configuration import Configuration, configuration
@@ -455,19 +456,10 @@ class TrajectoryInput:
             object.__setattr__(self, name, tuple(
                 checks.finite(f"{name}[{i}]", v)
                 for i, v in enumerate(_items(name, getattr(self, name), (int, float)))))
-        a = checks.finite("launch_angle", self.launch_angle)
-        if not 0.0 < a <= 90.0:
-            raise InputError("launch_angle", a, "must lie in (0, 90] degrees from the "
-                             "horizontal")
-        p = checks.finite("pitch_over_angle", self.pitch_over_angle)
-        if not 0.0 <= p < a:
-            raise InputError("pitch_over_angle", p, f"must lie in [0, {a:g}) degrees (below "
-                             "the launch angle: the kick must leave the vehicle climbing)")
-        if self.pitch_over_time is not None:
-            checks.positive("pitch_over_time", self.pitch_over_time)
-        if p > 0 and self.pitch_over_time is None:
+        if self.pitch_over_angle and self.pitch_over_time is None:
             raise InputError("pitch_over_time", MISSING, f"is required with a pitch-over "
-                             f"angle ({p:g} degrees)")
+                             f"angle ({self.pitch_over_angle:g} degrees)")
+        self.launch()  # the launch's own checks, named by these keys
         checks.non_negative("drag_coefficient", self.drag_coefficient)
         if len(self.drag_mach) != len(self.drag_cd):
             raise InputError("drag_cd", len(self.drag_cd), f"needs one value per drag_mach "
@@ -478,7 +470,6 @@ class TrajectoryInput:
             checks.non_negative(f"drag_cd[{i}]", c)
         if self.reference_area is not None:
             checks.positive("reference_area", self.reference_area)
-        checks.finite("launch_altitude", self.launch_altitude)
         if self.end_time is not None:
             checks.positive("end_time", self.end_time)
         if self.dt is not None:
@@ -502,6 +493,11 @@ class TrajectoryInput:
     def given(self) -> bool:
         """Whether the trajectory is a table (else it is computed)."""
         return bool(self.time)
+
+    def launch(self) -> Launch:
+        """The launch of the computed ascent (:class:`loads.environment.trajectory.Launch`)."""
+        return Launch(self.launch_angle, self.pitch_over_angle, self.pitch_over_time,
+                      launch_altitude=self.launch_altitude)
 
 
 @dataclass(frozen=True)
@@ -629,8 +625,8 @@ class Vehicle:
         """Propellant mass in each tank and motor of the flying stack at ``time``, by
         name (those dropped with an earlier stage are absent)."""
         aft = self.stage_at(time).aft_station
-        return {p.name: p.propellant_mass * self.burn_fraction(p, time)
-                for p in (*self.tanks, *self.motors)
+        parts: tuple[Tank | Motor, ...] = (*self.tanks, *self.motors)
+        return {p.name: p.propellant_mass * self.burn_fraction(p, time) for p in parts
                 if (p.bottom if isinstance(p, Tank) else p.aft) <= aft + 1e-12}
 
     def configuration(self, config: str = "flight", time: float = 0.0) -> Configuration:
@@ -772,7 +768,7 @@ def _check_assembly(v: Vehicle) -> None:
         raise InputError(f"{item_label('stage', len(v.stages) - 1, f'stage {last.number}')}"
                          " separation", last.separation, "the last stage is never dropped "
                          "(leave separation out)")
-    names = [p.name for p in (*v.tanks, *v.motors)]
+    names = [t.name for t in v.tanks] + [m.name for m in v.motors]
     spans = []
     parts: tuple[tuple[str, tuple[Tank | Motor, ...]], ...] = (("tank", v.tanks),
                                                                ("motor", v.motors))

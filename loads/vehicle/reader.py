@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import csv
 import tomllib
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -176,16 +176,8 @@ def read_trajectory_table(path: Path) -> dict[str, tuple[float, ...]]:
     """The columns of a trajectory CSV (``time``, ``velocity``, and ``altitude`` or
     ``density``; ``mach`` optional), checked like the station table."""
     text = _read_text(path, "[trajectory] file")
-    lines = [(n, ln) for n, ln in enumerate(text.splitlines(), start=1)
-             if ln.strip() and not ln.lstrip().startswith("#")]
-    rows = list(csv.reader([ln for _, ln in lines]))
-    header = [h.strip() for h in rows[0]]
-    for h in header:
-        if header.count(h) > 1:
-            raise InputError(f"{path.name} line {lines[0][0]} column", h, "is given twice")
-        if h not in TRAJECTORY_COLUMNS:
-            raise InputError(f"{path.name} line {lines[0][0]} column", h,
-                             "unknown" + did_you_mean(h, TRAJECTORY_COLUMNS))
+    lines, rows, header = _csv_table(path, text, TRAJECTORY_COLUMNS, "a header line and "
+                                     "one row per time")
     cols: dict[str, list[float]] = {h: [] for h in header}
     for (line_no, _), row in zip(lines[1:], rows[1:]):
         if len(row) != len(header):
@@ -220,20 +212,8 @@ def read_station_table(path: str | Path, text: str | None = None) -> StationTabl
     comments. Errors name the file, the line and the column."""
     path = Path(path)
     text = _read_text(path, "station table") if text is None else text
-    lines = [(n, ln) for n, ln in enumerate(text.splitlines(), start=1)
-             if ln.strip() and not ln.lstrip().startswith("#")]
-    if not lines:
-        raise InputError(f"station table {path.name}", "empty", "needs a header line and "
-                         "one row per bay")
-    rows = list(csv.reader([ln for _, ln in lines]))
-    header = [h.strip() for h in rows[0]]
     valid = [c for c, _, _ in schema.CSV_COLUMNS]
-    for h in header:
-        if header.count(h) > 1:
-            raise InputError(f"{path.name} line {lines[0][0]} column", h, "is given twice")
-        if h not in valid:
-            raise InputError(f"{path.name} line {lines[0][0]} column", h,
-                             "unknown" + did_you_mean(h, valid))
+    lines, rows, header = _csv_table(path, text, valid, "a header line and one row per bay")
     missing = [c for c in valid if c != "note" and c not in header]
     if missing:
         raise InputError(f"{path.name} line {lines[0][0]} columns", header,
@@ -274,6 +254,26 @@ def read_station_table(path: str | Path, text: str | None = None) -> StationTabl
             n, col = field[4:].split(" ", 1)
             field = f"line {line_of[int(n) - 1]} {col}"
         raise InputError(f"{path.name} {field}", err.value, err.expected) from None
+
+
+def _csv_table(path: Path, text: str, valid: Sequence[str], needs: str
+               ) -> tuple[list[tuple[int, str]], list[list[str]], list[str]]:
+    """The numbered non-comment lines of a CSV text, its rows and its header, the
+    header's columns checked against ``valid`` (unknown or given twice: an error
+    naming the file, the line and the nearest valid name)."""
+    lines = [(n, ln) for n, ln in enumerate(text.splitlines(), start=1)
+             if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        raise InputError(f"{path.name}", "empty", f"needs {needs}")
+    rows = list(csv.reader([ln for _, ln in lines]))
+    header = [h.strip() for h in rows[0]]
+    for h in header:
+        if header.count(h) > 1:
+            raise InputError(f"{path.name} line {lines[0][0]} column", h, "is given twice")
+        if h not in valid:
+            raise InputError(f"{path.name} line {lines[0][0]} column", h,
+                             "unknown" + did_you_mean(h, list(valid)))
+    return lines, rows, header
 
 
 def _csv_number(file: str, line: int, column: str, cell: str) -> float:

@@ -4,14 +4,18 @@ with both liquid models."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from beams import StickModel
+from beams.assembly import assemble_model
 from beams.liquid import distributed_liquid
 from beams.slosh import cylindrical_tank_slosh
+from fem import CoarseStepWarning
+from loads.analyses.release import launch_in_wind, launch_release
 from loads.vehicle import default_vehicle
 from validation.report import Check, Section, markdown_table, save
 
@@ -85,6 +89,29 @@ def elastic(model: StickModel, n: int = 3) -> np.ndarray:
     return md.frequency[np.array(md.kind) == "bending"][:n]
 
 
+def release_truncation(liquid: str, counts=(10, 20, 45)) -> list[float]:
+    """Launch in a wind on the default vehicle with ``liquid``: max |peak moment with n
+    free-free modes - with all of them| / max peak, stations x <= 20 m, zeta 0.02."""
+    v = replace(default_vehicle(), liquid=liquid)
+    cfg = v.configuration("launcher")
+    study = launch_in_wind(v, n_modes=max(counts), zeta=0.02, constrained_modes=0,
+                           duration=0.3, undamped=False)
+    drag = study.system.patterns[0]
+    n_dof = assemble_model(cfg.model.free(), drag.stations()).n_dof
+    with warnings.catch_warnings():
+        # every mode at the study's step: the top ones alias, but the modal solution is
+        # exact at the samples for the constant drag
+        warnings.simplefilter("ignore", CoarseStepWarning)
+        full = launch_release(cfg.model, drag, cfg.axial_acceleration, cfg.thrust_station,
+                              n_modes=n_dof - 2, dampings=(0.02,), constrained_modes=0,
+                              duration=study.duration, dt=study.dt)
+    exact = full.response("steady wind", 0.02).peak_moment[-1][:, 1]
+    r = study.response("steady wind", 0.02)
+    fwd = study.element_x[:, 1] <= 20.0
+    return [float(np.abs(r.peak_moment[n - 1][:, 1] - exact)[fwd].max() / exact[fwd].max())
+            for n in counts]
+
+
 def run(fast: bool = False, figures: Path | None = None) -> Section:
     fills = (0.25, 0.6, 1.0)
     epb = (2, 4, 8, 16) if fast else (2, 4, 8, 16, 32)
@@ -122,6 +149,13 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
     for i, t in enumerate(times):
         rows.append([f"{t:g}", ", ".join(f"{x:.3f}" for x in hist["distributed"][i]),
                      ", ".join(f"{x:.3f}" for x in hist["lumped"][i])])
+    tables = [markdown_table(conv_rows), markdown_table(rows)]
+    if not fast:
+        counts = (10, 20, 45)
+        trunc = {how: release_truncation(how, counts) for how in ("lumped", "distributed")}
+        tables.append(markdown_table(
+            [["liquid", *[f"{n} modes" for n in counts]]]
+            + [[how, *[f"{e:.3f}" for e in trunc[how]]] for how in trunc]))
     fig_path = None
     if figures is not None:
         from matplotlib.figure import Figure  # noqa: PLC0415 - only when drawing
@@ -159,6 +193,18 @@ not: the rise follows the mass burnt, 78 of the 109 t at lift-off, whichever way
 tank's liquid sits on the beam). The second and
 third modes, which bend the tank sections, move by up to {spread:.0%} between the two
 forms.
+
+Modal truncation (third table, full report only): the launch-in-wind release of the
+default vehicle, largest difference of the peak moment at x <= 20 m between n free-free
+modes and all of them, over the largest peak. The lumped liquid converges by 10 modes
+(the seed's six bending modes); the distributed one does not by 45. The cause, traced
+mode by mode: the instantaneous release drives 100-900 Hz modes, and in the deep tanks
+the spread liquid carries no rotary inertia of its own (the capped tank's pitch inertia
+is below the spread's), so those modes pass through the tank sections, where the lumped
+liquid's point inertia blocks them; a release spread over 5 ms converges like the lumped
+form. It is within the stick model (mesh-converged), at frequencies where neither the
+beam nor a rigidly attached slosh mass is credible. The seed's truncation claims are
+therefore checked on the lumped liquid in the other cases.
 """
     return Section("Distributed vs lumped liquid (seed 001 sec. 2.2)", text, tuple(checks),
-                   (markdown_table(conv_rows), markdown_table(rows)), (fig_path,))
+                   tuple(tables), (fig_path,))

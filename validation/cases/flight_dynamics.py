@@ -183,11 +183,14 @@ def _rms_convergence_check(vehicle, rnd) -> Check:
 
 
 def _ma_md_check(vehicle) -> Check:
-    m = flight_model(vehicle, n_modes=40)
+    # on the lumped liquid, as the seed's truncation claims elsewhere: the distributed
+    # liquid leaves 2.5e-3 above mode 40 (validation case "Distributed vs lumped liquid")
+    m = flight_model(replace(vehicle, liquid="lumped"), n_modes=40)
     r = _gust(m, duration=1.0)
     x = 19.5
     ma, md = r.at(x), r.at(x, "moment_displacement")
-    return Check("gust moment at x = 19.5 m, 40 modes: max abs(M_MA - M_MD) / max abs(M_MA)",
+    return Check("gust moment at x = 19.5 m, 40 modes, liquid lumped: max abs(M_MA - M_MD) / "
+                 "max abs(M_MA)",
                  float(np.abs(ma - md).max() / np.abs(ma).max()), 0.0, 1e-3,
                  "mode displacement converges to mode acceleration as modes are added; "
                  "what is left is the static response of the modes above the 40th",

@@ -11,6 +11,7 @@ recovery. Continuous pulses use their own closed-form responses.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -253,12 +254,17 @@ def conservatism_study(fast: bool):
 
 
 def run(fast: bool = False, figures: Path | None = None) -> Section:
-    f, ours, ref = spectrum_accuracy(12 if fast else 60)
+    with warnings.catch_warnings():
+        # these records are the case's inputs as sampled (linear between samples, which
+        # the spectra read exactly); the under-sampling warning is about band-limited
+        # signals and says nothing about them
+        warnings.simplefilter("ignore", shock.UndersampledWarning)
+        f, ours, ref = spectrum_accuracy(12 if fast else 60)
+        saw = sawtooth_error()
+        conv, slopes = half_sine_convergence()
+        modes, results = conservatism_study(fast)
     err = np.abs(ours / ref - 1)
-    saw = sawtooth_error()
-    conv, slopes = half_sine_convergence()
     peers = pyyeti_errors(f, ref)
-    modes, results = conservatism_study(fast)
     nm = newmark_comparison()
 
     checks = [
