@@ -233,7 +233,8 @@ def test_nastran_deck_carries_the_line_mass(tmp_path):
     """The elements under a line mass get a PBAR with NSM = the line mass per length;
     the deck's mass properties are ours (tolerances of tests/test_nastran.py: 1e-10 on
     mass and CG, 1e-9 on the inertia, from 16-character fields)."""
-    pytest.importorskip("pyNastran")
+    pytest.importorskip("pyNastran", reason="pyNastran (the [nastran] extra) is not "
+                        "installed: it pins numpy < 2, so .ci/run tests it apart")
     from beams.nastran import read_back, write_bdf
 
     line, table = _partial()

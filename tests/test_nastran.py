@@ -31,6 +31,11 @@ from beams.nastran import (
 from fem.errors import InputError
 from loads.vehicle import default_vehicle
 
+# The whole module needs pyNastran (it writes the deck too): the [nastran] extra, in its
+# own environment because pyNastran pins numpy < 2 (.ci/run runs it there)
+pytest.importorskip("pyNastran", reason="pyNastran (the [nastran] extra) is not installed: "
+                    "it pins numpy < 2, so .ci/run tests it in a second environment")
+
 RTOL_SECTION = 1e-10
 RTOL_MASS = 1e-10
 RTOL_INERTIA = 1e-9
