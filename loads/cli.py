@@ -236,6 +236,10 @@ def _campaign(args: argparse.Namespace) -> int:
     result = run_campaign(campaign, out / "store" if args.store is None else args.store,
                           args.workers, args.scheduler, progress, args.retry_failed)
     _emit(campaign_output(result, out), args.json)
+    if result.failed:
+        print(f"error: {len(result.failed)} of {len(campaign.cases)} cases failed: "
+              + ", ".join(result.failed), file=sys.stderr)
+        return 1
     return 0
 
 

@@ -74,6 +74,16 @@ class CaseOutput:
                 return s.value
         raise KeyError(name)
 
+    def non_finite(self) -> str | None:
+        """The name of the first output or scalar holding a NaN or infinity, or None."""
+        for o in self.stations_outputs:
+            if not np.all(np.isfinite(o.values)):
+                return o.name
+        for s in self.scalars:
+            if not np.isfinite(s.value):
+                return s.name
+        return None
+
     def as_dict(self) -> dict[str, Any]:
         return {"stations_outputs": [vars(o) | {"stations": list(o.stations),
                                                 "values": list(o.values)}

@@ -62,7 +62,9 @@ class Envelope:
 def envelopes(result: CampaignResult | Iterable[tuple[Case, Record]]) -> dict[str, Envelope]:
     """Envelope of every station-wise output over the ``ok`` records that have it: of a
     :class:`CampaignResult` (values labelled in its vehicle's units), or of ``(case,
-    record)`` pairs (:meth:`CampaignResult.entries`). Cases are named by the campaign."""
+    record)`` pairs (:meth:`CampaignResult.entries`). Cases are named by the campaign; an
+    output holding NaN or infinity is left out (:func:`~loads.campaign.runner.execute`
+    records such a case as an error)."""
     units = result.campaign.vehicle.units if isinstance(result, CampaignResult) else None
     entries = result.entries() if isinstance(result, CampaignResult) else list(result)
     for e in entries:
@@ -74,6 +76,8 @@ def envelopes(result: CampaignResult | Iterable[tuple[Case, Record]]) -> dict[st
         if not rec.ok:
             continue
         for o in rec.output.stations_outputs:
+            if not np.all(np.isfinite(o.values)):  # no governing case among NaNs
+                continue
             by_output.setdefault(o.name, []).append(
                 (case.name, o.kind, np.asarray(o.stations, float),
                  np.asarray(o.values, float)))

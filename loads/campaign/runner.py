@@ -8,7 +8,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -18,18 +18,30 @@ from fem import checks
 from fem.errors import InputError
 from loads.campaign.cases import ANALYSES, CaseOutput
 from loads.campaign.spec import Campaign, Case
-from loads.campaign.store import Record, case_key, package_version, read_record, write_record
+from loads.campaign.store import (
+    Record,
+    case_key,
+    check_store,
+    package_version,
+    read_record,
+    write_record,
+)
 from loads.frames import to_frame
 from loads.vehicle import Vehicle
 
 
 def execute(case: Case, vehicle: Vehicle, key: str = "") -> Record:
     """Run one case and return its record (never raises for a failing analysis: the
-    error is recorded). A module-level function, so process pools and Dask can ship it."""
+    error is recorded, and so is an output holding NaN or infinity, by name). A
+    module-level function, so process pools and Dask can ship it."""
     t0 = time.perf_counter()
     try:
         output = ANALYSES[case.analysis](vehicle, case.options(vehicle))
         status, error = "ok", ""
+        bad = output.non_finite()
+        if bad is not None:
+            output, status = CaseOutput(), "error"
+            error = f"ModelError: output '{bad}' is not finite (NaN or infinity)"
     except Exception as err:  # noqa: BLE001 - a failing case must not stop the campaign
         output, status, error = CaseOutput(), "error", f"{type(err).__name__}: {err}"
     return Record(key, case.name, case.analysis, case.parameters, vehicle.digest(), status,
@@ -87,30 +99,46 @@ def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
         ``dask.distributed.Client``; overrides ``workers``
     progress : tqdm progress bar (on stderr)
     retry_failed : recompute cases whose stored record is an error
+
+    The store is created and proven writable before any case runs (an
+    :class:`~fem.errors.InputError` otherwise); a record that cannot be written is
+    that case's error. Records read back carry the campaign's case name.
     """
     checks.integer("workers", workers, minimum=1)
-    store = Path(store)
+    store = check_store(Path(store))
     version = package_version()
     vehicle = campaign.vehicle
+    digest = vehicle.digest()
     keys = {c.name: case_key(c, vehicle, version) for c in campaign.cases}
     records: dict[str, Record] = {}
     todo = []
     for c in campaign.cases:
-        rec = read_record(store, keys[c.name], c)
+        rec = read_record(store, keys[c.name], c, digest)
         if rec is not None and not (retry_failed and not rec.ok):
-            records[c.name] = rec
+            records[c.name] = replace(rec, name=c.name)  # the name is the campaign's
         else:
             todo.append(c)
     reused = tuple(records)
     computed: list[str] = []
     for case, rec in _executor(todo, vehicle, keys, workers, scheduler, progress,
                                campaign.name):
-        write_record(store, rec)
-        records[case.name] = rec
+        records[case.name] = _stored(store, rec)
         computed.append(case.name)
     ordered = tuple(records[c.name] for c in campaign.cases)
     failed = tuple(c.name for c, r in zip(campaign.cases, ordered) if not r.ok)
     return CampaignResult(campaign, ordered, tuple(computed), reused, store, failed)
+
+
+def _stored(store: Path, record: Record) -> Record:
+    """``record`` written to ``store``; if it cannot be (e.g. a folder sits where its file
+    goes), the case's record is that error, and the campaign goes on."""
+    try:
+        write_record(store, record)
+    except OSError as err:
+        return replace(record, status="error", output=CaseOutput(),
+                       error=f"StoreError: cannot write {store / (record.key + '.json')}: "
+                             f"{err.strerror or err}")
+    return record
 
 
 def _executor(cases: Sequence[Case], vehicle: Vehicle, keys: dict[str, str], workers: int,

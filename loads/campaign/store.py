@@ -2,8 +2,9 @@
 case computes (analysis, parameters, vehicle content, package version), written
 atomically (temporary file, then ``os.replace``) so that a reader sees the old file or
 the whole new one and an interrupted campaign resumes where it stopped. A file that does
-not parse, whose checksum does not match its content, or whose analysis and parameters
-are not the case's, is treated as absent and recomputed.
+not parse, whose checksum does not match its content, or whose analysis, parameters or
+vehicle digest are not the case's (with a warning naming the file), is treated as absent
+and recomputed.
 """
 
 from __future__ import annotations
@@ -12,10 +13,12 @@ import hashlib
 import json
 import os
 import tempfile
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from fem.errors import InputError
 from loads.campaign.cases import CaseOutput
 from loads.campaign.spec import Case
 from loads.vehicle import Vehicle
@@ -31,7 +34,8 @@ class Record:
 
     Attributes
     ----------
-    key : store key (:func:`case_key`); name : the case's label when it was computed.
+    key : store key (:func:`case_key`); name : the case's label (stored as computed;
+        :func:`~loads.campaign.runner.run_campaign` returns the campaign's name).
     analysis, params : what was computed; vehicle : digest of the vehicle's inputs.
     status : ``"ok"`` or ``"error"``; error : the error's one line.
     output : the outputs (empty for an error); elapsed_s : compute time.
@@ -91,9 +95,37 @@ def write_record(store: Path, record: Record) -> Path:
     return store / f"{record.key}.json"
 
 
-def read_record(store: Path, key: str, case: Case | None = None) -> Record | None:
-    """The stored record of ``key``, or None if absent, unreadable, corrupted, or (with
-    ``case``) not a record of that case's analysis and parameters."""
+def check_store(store: Path) -> Path:
+    """``store`` created if absent and proven writable (a probe file written and removed),
+    before any case runs; a one-line :class:`InputError` otherwise."""
+    store = Path(store)
+    if store.exists() and not store.is_dir():
+        raise InputError("campaign store", str(store), "is a file, not a folder")
+    try:
+        store.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=store, prefix=".probe.", suffix=".tmp")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as err:
+        raise InputError("campaign store", str(store),
+                         f"is not a writable folder ({err.strerror or err})") from None
+    return store
+
+
+def _same_case(body: dict[str, Any], case: Case, vehicle: str | None) -> bool:
+    """Whether a stored body is a record of ``case`` (analysis, parameters as JSON reads
+    them back) on the vehicle of digest ``vehicle`` (None: not checked)."""
+    params = json.loads(json.dumps(case.parameters))
+    return (body.get("analysis") == case.analysis and body.get("params") == params
+            and (vehicle is None or body.get("vehicle") == vehicle))
+
+
+def read_record(store: Path, key: str, case: Case | None = None,
+                vehicle: str | None = None) -> Record | None:
+    """The stored record of ``key``, or None if absent, unreadable or corrupted. With
+    ``case`` (and ``vehicle``, the vehicle's :meth:`~loads.vehicle.Vehicle.digest`), a
+    record of another analysis, parameters or vehicle is not the case's: None, with a
+    warning naming the file (it was copied or forged under this key)."""
     path = store / f"{key}.json"
     try:
         body = json.loads(path.read_text())
@@ -103,8 +135,9 @@ def read_record(store: Path, key: str, case: Case | None = None) -> Record | Non
             or body.get("format") != STORE_FORMAT or body.get("checksum") != _checksum(body) \
             or body.get("status") not in ("ok", "error"):
         return None
-    if case is not None and (body.get("analysis") != case.analysis
-                             or body.get("params") != case.parameters):
+    if case is not None and not _same_case(body, case, vehicle):
+        warnings.warn(f"campaign store: {path} is not a record of case '{case.name}' "
+                      f"({case.analysis} {case.parameters}); recomputing it", stacklevel=2)
         return None
     try:
         output = CaseOutput.from_dict(body["output"])
