@@ -240,6 +240,11 @@ def _campaign(args: argparse.Namespace) -> int:
         print(f"error: {len(result.failed)} of {len(campaign.cases)} cases failed: "
               + ", ".join(result.failed), file=sys.stderr)
         return 1
+    if result.pending:
+        print(f"error: {len(result.pending)} of {len(campaign.cases)} cases are still being "
+              "computed by another run on this store (run again to collect them): "
+              + ", ".join(result.pending), file=sys.stderr)
+        return 1
     return 0
 
 

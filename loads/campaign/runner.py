@@ -1,13 +1,22 @@
 """Running a campaign: serially, in local processes or on a Dask cluster, each case
 stored as it finishes (:mod:`loads.campaign.store`) so that an interrupted campaign
 resumes. A case that raises is recorded with its error and the others go on.
+
+Runs sharing a store split its cases: each case is claimed in the store before it is
+computed (:func:`~loads.campaign.store.claim`); a case another live run holds is left to
+it and its record waited for at the end.
 """
 
 from __future__ import annotations
 
+import ctypes
+import os
+import signal
+import sys
+import threading
 import time
-from collections.abc import Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from collections.abc import Iterable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -22,8 +31,12 @@ from loads.campaign.store import (
     Record,
     case_key,
     check_store,
+    claim,
+    clean_temporaries,
     package_version,
+    read_claim,
     read_record,
+    release,
     write_record,
 )
 from loads.frames import to_frame
@@ -54,7 +67,9 @@ class CampaignResult:
 
     ``records[i]`` belongs to ``campaign.cases[i]`` (tables name cases from the campaign,
     not from the stored record); computed : names of the cases run now; reused : read
-    back from the store; failed : names of the cases whose record is an error.
+    back from the store; failed : names of the cases whose record is an error;
+    pending : names of the cases another run was still computing when this one stopped
+    waiting (their record has status ``"pending"``; run again to read them).
     """
 
     campaign: Campaign
@@ -63,6 +78,7 @@ class CampaignResult:
     reused: tuple[str, ...]
     store: Path
     failed: tuple[str, ...] = ()
+    pending: tuple[str, ...] = ()
 
     def entries(self) -> list[tuple[Case, Record]]:
         return list(zip(self.campaign.cases, self.records))
@@ -87,9 +103,15 @@ class CampaignResult:
         return to_frame(rows, units)
 
 
+#: Pause (s) between looks at the cases another run is computing.
+POLL_S = 0.2
+
+PENDING = "being computed by another run"
+
+
 def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
                  scheduler: Any = None, progress: bool = True,
-                 retry_failed: bool = False) -> CampaignResult:
+                 retry_failed: bool = False, wait_s: float = 600.0) -> CampaignResult:
     """Run every case not already in ``store``.
 
     Parameters
@@ -99,13 +121,18 @@ def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
         ``dask.distributed.Client``; overrides ``workers``
     progress : tqdm progress bar (on stderr)
     retry_failed : recompute cases whose stored record is an error
+    wait_s : how long (s) to wait, once this run's own cases are done, for the cases
+        another run is computing; those still missing are reported as ``pending``
 
     The store is created and proven writable before any case runs (an
-    :class:`~fem.errors.InputError` otherwise); a record that cannot be written is
-    that case's error. Records read back carry the campaign's case name.
+    :class:`~fem.errors.InputError` otherwise), and the temporary files of killed runs
+    are removed; a record that cannot be written is that case's error. Records read
+    back carry the campaign's case name.
     """
     checks.integer("workers", workers, minimum=1)
+    checks.non_negative("wait_s", wait_s)
     store = check_store(Path(store))
+    clean_temporaries(store)
     version = package_version()
     vehicle = campaign.vehicle
     digest = vehicle.digest()
@@ -113,20 +140,94 @@ def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
     records: dict[str, Record] = {}
     todo = []
     for c in campaign.cases:
-        rec = read_record(store, keys[c.name], c, digest)
-        if rec is not None and not (retry_failed and not rec.ok):
+        rec = _usable(read_record(store, keys[c.name], c, digest), retry_failed)
+        if rec is not None:
             records[c.name] = replace(rec, name=c.name)  # the name is the campaign's
         else:
             todo.append(c)
-    reused = tuple(records)
     computed: list[str] = []
-    for case, rec in _executor(todo, vehicle, keys, workers, scheduler, progress,
-                               campaign.name):
-        records[case.name] = _stored(store, rec)
-        computed.append(case.name)
+    busy: list[Case] = []
+    held: set[str] = set()
+    deadline = None
+    try:
+        while todo:
+            mine = _claimed(todo, store, keys, digest, retry_failed, records, busy, held)
+            for case, rec in _executor(mine, len(todo), vehicle, keys, workers, scheduler,
+                                       progress, campaign.name):
+                records[case.name] = _stored(store, rec)
+                release(store, rec.key)
+                held.discard(rec.key)
+                computed.append(case.name)
+            deadline = time.monotonic() + wait_s if deadline is None else deadline
+            # a case whose claim vanished or went stale without a record: ours to compute
+            todo = _settled(busy, store, keys, digest, records, deadline)
+            taken = {c.name for c in todo} | set(records)
+            busy = [c for c in busy if c.name not in taken]
+    finally:
+        for key in held:
+            release(store, key)
+    for c in busy:
+        records[c.name] = Record(keys[c.name], c.name, c.analysis, c.parameters, digest,
+                                 "pending", PENDING, CaseOutput(), 0.0)
     ordered = tuple(records[c.name] for c in campaign.cases)
-    failed = tuple(c.name for c, r in zip(campaign.cases, ordered) if not r.ok)
-    return CampaignResult(campaign, ordered, tuple(computed), reused, store, failed)
+    reused = tuple(c.name for c in campaign.cases if c.name not in computed
+                   and records[c.name].status != "pending")
+    failed = tuple(c.name for c, r in zip(campaign.cases, ordered) if r.status == "error")
+    pending = tuple(c.name for c in busy)
+    return CampaignResult(campaign, ordered, tuple(computed), reused, store, failed, pending)
+
+
+def _usable(rec: Record | None, retry_failed: bool) -> Record | None:
+    """``rec`` unless it is absent, or an error to recompute."""
+    return None if rec is None or (retry_failed and not rec.ok) else rec
+
+
+def _claimed(cases: Sequence[Case], store: Path, keys: dict[str, str], digest: str,
+             retry_failed: bool, records: dict[str, Record], busy: list[Case],
+             held: set[str]) -> Iterator[Case]:
+    """The cases this run claims, one at a time as the executor asks for them (so that
+    two runs interleave). The store is read again first: a record that appeared since
+    the run started is reused (in ``records``); a case another live run holds goes to
+    ``busy``; the key of each claim taken is added to ``held``."""
+    for c in cases:
+        key = keys[c.name]
+        rec = _usable(read_record(store, key, c, digest), retry_failed)
+        if rec is None and claim(store, key):
+            held.add(key)
+            # read once more: a run may have written the record and released its claim
+            # between the read above and the claim
+            rec = _usable(read_record(store, key, c, digest), retry_failed)
+            if rec is None:
+                yield c
+                continue
+            release(store, key)
+            held.discard(key)
+        if rec is not None:
+            records[c.name] = replace(rec, name=c.name)
+        else:
+            busy.append(c)
+
+
+def _settled(busy: Sequence[Case], store: Path, keys: dict[str, str], digest: str,
+             records: dict[str, Record], deadline: float) -> list[Case]:
+    """Wait until every case of ``busy`` has a record (put in ``records``) or lost its
+    claim, or until ``deadline`` (time.monotonic); return the cases whose claim is gone
+    or stale without a record, for this run to compute."""
+    while True:
+        orphans = []
+        for c in busy:
+            if c.name in records:
+                continue
+            held = read_claim(store, keys[c.name])
+            rec = read_record(store, keys[c.name], c, digest)
+            if rec is not None and held is None:  # held: a retry may be rewriting it
+                records[c.name] = replace(rec, name=c.name)
+            elif held is None or held.stale():
+                orphans.append(c)
+        if orphans or all(c.name in records for c in busy) \
+                or time.monotonic() >= deadline:
+            return orphans
+        time.sleep(POLL_S)
 
 
 def _stored(store: Path, record: Record) -> Record:
@@ -141,26 +242,74 @@ def _stored(store: Path, record: Record) -> Record:
     return record
 
 
-def _executor(cases: Sequence[Case], vehicle: Vehicle, keys: dict[str, str], workers: int,
-              scheduler: Any, progress: bool, label: str) -> Iterable[tuple[Case, Record]]:
-    """Yield ``(case, record)`` as cases finish."""
-    bar = tqdm(total=len(cases), desc=label, unit="case", disable=not progress or not cases)
+def _executor(cases: Iterable[Case], total: int, vehicle: Vehicle, keys: dict[str, str],
+              workers: int, scheduler: Any, progress: bool,
+              label: str) -> Iterable[tuple[Case, Record]]:
+    """Yield ``(case, record)`` as cases finish; ``cases`` is read lazily (at most
+    ``workers`` cases ahead of those finished), except on Dask, which gets them all."""
+    bar = tqdm(total=total, desc=label, unit="case", disable=not progress or not total)
     try:
         if scheduler is not None:
-            yield from _on_dask(cases, vehicle, keys, scheduler, bar)
+            yield from _on_dask(list(cases), vehicle, keys, scheduler, bar)
         elif workers == 1:
             for c in cases:
                 rec = execute(c, vehicle, keys[c.name])
                 bar.update()
                 yield c, rec
         else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                futures = {pool.submit(execute, c, vehicle, keys[c.name]): c for c in cases}
-                for f in as_completed(futures):
-                    bar.update()
-                    yield futures[f], f.result()
+            yield from _in_pool(iter(cases), vehicle, keys, workers, bar)
     finally:
         bar.close()
+
+
+def _in_pool(cases: Iterator[Case], vehicle: Vehicle, keys: dict[str, str], workers: int,
+             bar: Any) -> Iterable[tuple[Case, Record]]:
+    with ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent,
+                             initargs=(os.getpid(),)) as pool:
+        running: dict[Any, Case] = {}
+        while True:
+            while len(running) < workers:
+                c = next(cases, None)
+                if c is None:
+                    break
+                running[pool.submit(execute, c, vehicle, keys[c.name])] = c
+            if not running:
+                return
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for f in done:
+                bar.update()
+                yield running.pop(f), f.result()
+
+
+def _die_with_parent(parent: int) -> None:
+    """Pool worker initializer: the worker dies with the campaign process, also when that
+    is SIGKILLed (the pool's shutdown then never runs, and a forked worker holds its task
+    pipe open itself, so it would wait forever). On Linux the kernel kills the worker
+    when its parent dies (prctl PR_SET_PDEATHSIG; the pool forks from the thread that
+    calls run_campaign, which outlives the pool); elsewhere, or if prctl fails, a daemon
+    thread exits the worker once its parent pid changes."""
+    if sys.platform.startswith("linux") and _pdeathsig(signal.SIGKILL):
+        if os.getppid() != parent:  # the parent died before prctl took effect
+            os._exit(1)
+        return
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True,
+                     name="watch-parent").start()
+
+
+def _pdeathsig(sig: int) -> bool:
+    """prctl(PR_SET_PDEATHSIG, sig) through libc; whether it took effect."""
+    PR_SET_PDEATHSIG = 1  # noqa: N806 - <sys/prctl.h>
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(PR_SET_PDEATHSIG, int(sig), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _watch_parent(parent: int, every_s: float = 0.5) -> None:
+    while os.getppid() == parent:
+        time.sleep(every_s)
+    os._exit(1)
 
 
 def _on_dask(cases: Sequence[Case], vehicle: Vehicle, keys: dict[str, str], scheduler: Any,

@@ -5,6 +5,12 @@ the whole new one and an interrupted campaign resumes where it stopped. A file t
 not parse, whose checksum does not match its content, or whose analysis, parameters or
 vehicle digest are not the case's (with a warning naming the file), is treated as absent
 and recomputed.
+
+Several runs may share one store: a run claims a case (``<key>.claim``, created
+exclusively, holding host, pid and start time) before computing it and removes the claim
+once the record is written, so that no case is computed twice; a claim whose writer is
+gone (:func:`stale`) is taken over, and so are the temporary files of killed runs
+(:func:`clean_temporaries`).
 """
 
 from __future__ import annotations
@@ -12,7 +18,10 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
+import socket
 import tempfile
+import time
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +35,11 @@ from loads.version import package_version
 
 #: Bump when the stored record layout changes (old records are then recomputed).
 STORE_FORMAT = 2
+
+#: Age (s) after which a claim or temporary file is stale whoever wrote it. Same-host
+#: writers are judged by their pid at once; this bound covers other hosts (whose pids
+#: cannot be checked) and pid reuse, and is far longer than any case of this package.
+CLAIM_EXPIRY_S = 6 * 3600.0
 
 
 @dataclass(frozen=True)
@@ -82,7 +96,8 @@ def write_record(store: Path, record: Record) -> Path:
     store.mkdir(parents=True, exist_ok=True)
     body = record.as_dict()
     body["checksum"] = _checksum(body)
-    fd, tmp = tempfile.mkstemp(dir=store, prefix=f".{record.key}.", suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=store, prefix=f".{record.key}.{_writer()}.",
+                               suffix=".tmp")
     try:
         with os.fdopen(fd, "w") as fh:
             json.dump(body, fh)
@@ -103,7 +118,8 @@ def check_store(store: Path) -> Path:
         raise InputError("campaign store", str(store), "is a file, not a folder")
     try:
         store.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=store, prefix=".probe.", suffix=".tmp")
+        fd, probe = tempfile.mkstemp(dir=store, prefix=f".probe.{_writer()}.",
+                                     suffix=".tmp")
         os.close(fd)
         os.unlink(probe)
     except OSError as err:
@@ -146,3 +162,140 @@ def read_record(store: Path, key: str, case: Case | None = None,
                       float(body["elapsed_s"]))
     except (KeyError, TypeError, ValueError):
         return None
+
+
+# --- claims and temporary files of concurrent runs ---------------------------------
+
+def _host() -> str:
+    return socket.gethostname().replace(".", "_") or "localhost"
+
+
+def _writer() -> str:
+    """``<pid>@<host>``: names a temporary file by its writer, so a later run can tell
+    whether the writer is gone."""
+    return f"{os.getpid()}@{_host()}"
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # alive, owned by another user
+        return True
+    return True
+
+
+def _writer_gone(host: str, pid: int, age_s: float, expiry_s: float) -> bool:
+    """Whether a claim or temporary file of ``pid`` on ``host``, ``age_s`` old, is stale:
+    a dead pid on this host, or older than ``expiry_s`` on any host."""
+    return (host == _host() and not _pid_alive(pid)) or age_s > expiry_s
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A run's claim on a case: host (dots as ``_``), pid, start (Unix time, s)."""
+
+    host: str
+    pid: int
+    start: float
+
+    def stale(self, expiry_s: float = CLAIM_EXPIRY_S) -> bool:
+        return _writer_gone(self.host, self.pid, time.time() - self.start, expiry_s)
+
+    def mine(self) -> bool:
+        return self.host == _host() and self.pid == os.getpid()
+
+
+def claim_path(store: Path, key: str) -> Path:
+    return store / f"{key}.claim"
+
+
+def read_claim(store: Path, key: str) -> Claim | None:
+    """The claim on ``key``, or None if absent (see :func:`_parse_claim`)."""
+    return _parse_claim(claim_path(store, key))
+
+
+def _parse_claim(path: Path) -> Claim | None:
+    """The claim in ``path``, or None if absent. A claim that does not parse (its writer
+    was killed between creating and filling it, or is filling it now) reads as a claim of
+    no host as old as the file, so that it expires."""
+    try:
+        text, mtime = path.read_text(), path.stat().st_mtime
+    except OSError:
+        return None
+    try:
+        body = json.loads(text)
+        return Claim(str(body["host"]), int(body["pid"]), float(body["start"]))
+    except (ValueError, KeyError, TypeError):
+        return Claim("", 0, mtime)
+
+
+def claim(store: Path, key: str, expiry_s: float = CLAIM_EXPIRY_S) -> bool:
+    """Claim ``key`` for this process: True if claimed now, False if another live run
+    holds it. A stale claim (:meth:`Claim.stale`) is taken over."""
+    for _ in range(3):
+        # O_CREAT | O_EXCL: the file system creates the file for exactly one of several
+        # racing runs (also on NFS v3+), no lock daemon or fcntl lock to outlive its run.
+        try:
+            fd = os.open(claim_path(store, key), os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            held = read_claim(store, key)
+            if held is not None and not held.stale(expiry_s):
+                return False
+            if held is not None:
+                _take_over(store, key, held)
+            continue
+        with os.fdopen(fd, "w") as fh:
+            json.dump({"host": _host(), "pid": os.getpid(), "start": time.time()}, fh)
+        return True
+    return False
+
+
+def _take_over(store: Path, key: str, seen: Claim) -> None:
+    """Remove the stale claim ``seen``. Renamed aside first, so that of two runs taking
+    it over only one removes it; if what was renamed is no longer ``seen`` (a fresh claim
+    made meanwhile), it is put back (``os.link`` fails if a claim exists again)."""
+    path = claim_path(store, key)
+    aside = store / f".{key}.claim.{_writer()}.tmp"
+    try:
+        os.rename(path, aside)
+    except FileNotFoundError:
+        return
+    try:
+        if _parse_claim(aside) != seen:
+            try:
+                os.link(aside, path)
+            except FileExistsError:
+                pass
+    finally:
+        aside.unlink(missing_ok=True)
+
+
+def release(store: Path, key: str) -> None:
+    """Remove this process's claim on ``key`` (a claim another run took over stays)."""
+    held = read_claim(store, key)
+    if held is not None and held.mine():
+        claim_path(store, key).unlink(missing_ok=True)
+
+
+_TMP_WRITER = re.compile(r"\.(\d+)@([^.]+)\.")
+
+
+def clean_temporaries(store: Path, expiry_s: float = CLAIM_EXPIRY_S) -> list[Path]:
+    """Remove the ``*.tmp`` files of writers that are gone: named with a dead pid of this
+    host, or older than ``expiry_s`` (files named without a writer included). Returns
+    the files removed."""
+    removed = []
+    now = time.time()
+    for path in store.glob("*.tmp"):
+        m = _TMP_WRITER.search(path.name)
+        try:
+            age = now - path.stat().st_mtime
+        except OSError:
+            continue
+        pid, host = (int(m.group(1)), m.group(2)) if m else (0, "")
+        if _writer_gone(host, pid, age, expiry_s):
+            path.unlink(missing_ok=True)
+            removed.append(path)
+    return removed

@@ -34,10 +34,11 @@ def campaign_output(result: CampaignResult, out: Path) -> Output:
     figs = []
     tables = [Table(
         f"cases ({len(result.computed)} computed now, {len(result.reused)} read from "
-        f"{result.store}, {len(result.failed)} failed)",
+        f"{result.store}, {len(result.failed)} failed"
+        + (f", {len(result.pending)} still being computed by another run)"
+           if result.pending else ")"),
         (Column("case"), Column("analysis"), Column("time", "s", ".2f"), Column("status")),
-        tuple((c.name, c.analysis, r.elapsed_s, "ok" if r.ok else f"FAILED: {r.error}")
-              for c, r in result.entries()))]
+        tuple((c.name, c.analysis, r.elapsed_s, _status(r)) for c, r in result.entries()))]
     for name, e in env.items():
         unit = u.label(e.kind)
         files.append(write_table_csv(out / f"envelope_{name}.csv", [
@@ -62,7 +63,7 @@ def campaign_output(result: CampaignResult, out: Path) -> Output:
                        "scalars": {s.name: s.value for s in r.output.scalars}}
                       for c, r in result.entries()],
             "computed": list(result.computed), "reused": list(result.reused),
-            "failed": list(result.failed),
+            "failed": list(result.failed), "pending": list(result.pending),
             "envelopes": {k: [vars(row) for row in e.rows()] for k, e in env.items()}}
     summary = (f"vehicle {camp.vehicle.name}; {len(result.records)} cases",)
     return Output(f"campaign: {camp.name}", summary, tuple(tables), (), tuple(figs),
@@ -119,3 +120,11 @@ def envelopes_to_vtu(env: dict[str, Envelope], path: Path) -> Path:
     points[:, 0] = x
     lines = np.column_stack([np.arange(x.size - 1), np.arange(1, x.size)])
     return write_vtu(path, points, lines, data)
+
+
+def _status(record) -> str:
+    if record.ok:
+        return "ok"
+    if record.status == "pending":
+        return "pending: being computed by another run (run again to read it)"
+    return f"FAILED: {record.error}"
