@@ -24,12 +24,15 @@ RUN = textwrap.dedent("""
     import json, sys, time
     from pathlib import Path
     from loads.campaign import Campaign, make_case, run_campaign
-    go = Path(sys.argv[2])
+    from loads.vehicle import default_vehicle
+    go, ready = Path(sys.argv[2]), Path(sys.argv[3])
     cases = tuple(make_case(f"modes {n}", "modes", config="launcher", n_modes=n)
                   for n in range(2, 10))
+    campaign = Campaign("c", cases, default_vehicle())  # read before the start signal
+    ready.touch()
     while not go.exists():  # both runs start computing at the same moment
         time.sleep(0.005)
-    res = run_campaign(Campaign("c", cases), sys.argv[1], progress=False)
+    res = run_campaign(campaign, sys.argv[1], progress=False)
     print(json.dumps({"computed": res.computed, "reused": res.reused,
                       "pending": res.pending, "failed": res.failed}))
 """)
@@ -57,8 +60,13 @@ def _alive(pid: int) -> bool:
 def test_two_runs_on_one_store_compute_each_case_once(tmp_path):
     script, go, store = tmp_path / "run.py", tmp_path / "go", tmp_path / "store"
     script.write_text(RUN)
-    runs = [_python(str(script), str(store), str(go)) for _ in range(2)]
-    time.sleep(0.5)  # both imported (or nearly); the go file releases them together
+    ready = [tmp_path / f"ready{i}" for i in range(2)]
+    runs = [_python(str(script), str(store), str(go), str(r)) for r in ready]
+    # both imported with their vehicle read (seconds on a loaded machine), then the go
+    # file releases them together
+    t0 = time.monotonic()
+    while not all(r.exists() for r in ready) and time.monotonic() - t0 < 120:
+        time.sleep(0.05)
     go.touch()
     outs = []
     for p in runs:
