@@ -30,10 +30,10 @@ from loads.options import (
     ThrustOptions,
 )
 from loads.report.html import run_report
-from loads.units import unit_system
-from loads.vehicle import load_vehicle, schema
+from loads.vehicle import load_vehicle
 from loads.vehicle.examples import EXAMPLES, example_path, example_vehicle
 from loads.vehicle.summary import body_properties, stack_properties
+from tests.conftest import vehicle_in_units
 
 UNITS = {"nike_tomahawk": "US-ft", "single_stage_liquid": "SI", "three_stage": "US-in",
          "tactical": "SI"}
@@ -210,68 +210,9 @@ def test_check_reports_the_units(name, capsys):
     assert data["valid"] and data["units"] == UNITS[name]
 
 
-def _toml(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml(x) for x in v) + "]"
-    return repr(v)
-
-
-def _convert(raw: dict, spec: schema.Table, factor) -> dict:
-    """One table's values divided by the factor of the quantity kind the format
-    declares for each key (sub-tables, arrays of them included)."""
-    subs = {s.name.rsplit(".", 1)[-1]: s for s in spec.subtables}
-    out = {}
-    for k, v in raw.items():
-        if k in subs:
-            out[k] = ([_convert(x, subs[k], factor) for x in v] if isinstance(v, list)
-                      else _convert(v, subs[k], factor))
-            continue
-        kind = spec.key(k).unit
-        if kind is None or isinstance(v, (str, bool)):
-            out[k] = v
-        elif isinstance(v, list):
-            out[k] = [x / factor(kind) for x in v]
-        else:
-            out[k] = v / factor(kind)
-    return out
-
-
 def write_in_si(toml: Path, folder: Path) -> Path:
-    """``toml`` (a vehicle file with a computed or no trajectory) and its station CSV
-    rewritten in SI, every number converted by its kind in :mod:`loads.vehicle.schema`."""
-    doc = tomllib.loads(toml.read_text())
-    units = unit_system(doc["vehicle"]["units"])
-    lines = []
-    for spec in schema.TABLES:
-        for item in (doc.get(spec.name, []) if spec.array else
-                     [doc[spec.name]] if spec.name in doc else []):
-            t = _convert(item, spec, lambda kind: 1.0 / units.factor(kind))
-            if spec.name == "vehicle":
-                t["units"] = "SI"
-            lines.append(spec.header)
-            lines += [f"{k} = {_toml(v)}" for k, v in t.items()
-                      if not isinstance(v, (dict, list)) or
-                      (isinstance(v, list) and not (v and isinstance(v[0], dict)))]
-            for k, v in t.items():
-                for sub in (v if isinstance(v, list) else [v]):
-                    if isinstance(sub, dict):
-                        lines.append(f"[[{spec.name}.{k}]]" if isinstance(v, list)
-                                     else f"[{spec.name}.{k}]")
-                        lines += [f"{a} = {_toml(b)}" for a, b in sub.items()]
-    out = folder / toml.name
-    out.write_text("\n".join(lines) + "\n")
-    kinds = {c: k for c, k, _ in schema.CSV_COLUMNS}
-    csv = toml.parent / doc["vehicle"]["stations"]
-    rows = [ln for ln in csv.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
-    head = rows[0].split(",")
-    body = [",".join(repr(float(c) * units.factor(kinds[h])) if kinds.get(h) else c
-                     for h, c in zip(head, r.split(",", len(head) - 1))) for r in rows[1:]]
-    (folder / csv.name).write_text("\n".join([rows[0], *body]) + "\n")
-    return out
+    """``toml`` and its station CSV rewritten in SI (:func:`tests.conftest.vehicle_in_units`)."""
+    return vehicle_in_units(toml, folder, "SI")
 
 
 def test_nike_tomahawk_in_si_has_the_same_physics(nike, tmp_path):

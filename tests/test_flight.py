@@ -21,6 +21,7 @@ from loads.flight.response import gust_response, random_gust_loads
 from loads.flight.stability import stability
 from loads.vehicle import Actuator, ControlSystem, default_vehicle, load_vehicle
 from tests.conftest import vehicle_copy
+from validation.cases.flight_dynamics import hand_rigid_roots
 
 DEFAULT = default_vehicle()
 COND = DEFAULT.flight_condition()  # the default vehicle's max q: t = 60 s, 350 m/s, 0.44
@@ -387,37 +388,6 @@ def stiffened(model, factor=1e4):
                                 for j in model.joints),
                    slosh=tuple(replace(s, stiffness=s.stiffness * factor**1.5)
                                for s in model.slosh))
-
-
-def hand_rigid_roots(model, thrust, cond):
-    r"""Rigid short period with aerodynamics and thrust, derived by hand.
-
-    Translation ``y`` of the CG and pitch ``theta`` about it, the normal force
-    ``N_alpha alpha_T`` at the centre of pressure, ``alpha_T = -theta - y'/V``, the
-    thrust ``T`` along the body axis (its lateral component ``-T theta``; through the CG,
-    no moment):
-
-        M y''     = N alpha_T - T theta
-        I theta'' = N (x_cp - x_cg) alpha_T
-
-    With ``v = y'``, ``mu = N (x_cg - x_cp) / I``, ``a = N / (M V)``, ``b = T / (M V)``:
-    ``det [[M s + N/V, N + T], [N (x_cp - x_cg) / V, I s^2 + N (x_cp - x_cg)]] = 0``
-    gives ``s^3 + a s^2 - mu s + mu b = 0``.
-
-    ``N`` and ``x_cp`` from the outer mould line by hand: the running load
-    ``2 q dS/dx`` is constant between the profile's breaks (nose tip, bay mid-stations;
-    :mod:`loads.environment.aerodynamics`), so ``N = 2 q S_end`` (telescoping) and ``x_cp
-    = sum_k dS_k (x_k + x_k+1) / 2 / S_end``; ``M``, ``I``, ``x_cg`` of the stick model.
-    """
-    p = model.mass_properties()
-    st = np.asarray(model.stations, float)
-    xs = np.concatenate([[st[0]], 0.5 * (st[:-1] + st[1:])])
-    S = np.pi * np.concatenate([[0.0], model.diameter]) ** 2 / 4
-    N = 2 * cond.dynamic_pressure * S[-1]
-    x_cp = float(np.sum(np.diff(S) * 0.5 * (xs[:-1] + xs[1:])) / S[-1])
-    mu = N * (p.cg - x_cp) / p.pitch_inertia
-    MV = p.mass * cond.velocity
-    return np.roots([1.0, N / MV, -mu, mu * thrust / MV]), mu, x_cp
 
 
 @pytest.mark.parametrize("make", [fin_stabilized, flared])

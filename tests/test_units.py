@@ -16,7 +16,6 @@ transient recurrences; 1e-7 leaves two orders of margin over the largest differe
 """
 
 import json
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -30,70 +29,16 @@ from loads.analyses.shock import shock_analysis
 from loads.analyses.thrust import release_study
 from loads.cli import main
 from loads.units import unit_system
-from loads.vehicle import default_vehicle_path, load_vehicle, schema
+from loads.vehicle import default_vehicle_path, load_vehicle
+from tests.conftest import vehicle_in_units
 
 RTOL = 1e-7
 
 
-def _toml_value(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    return repr(v)
-
-
-def _convert_table(raw: dict, spec: schema.Table, factor) -> dict:
-    out = {}
-    subs = {s.name.rsplit(".", 1)[-1]: s for s in spec.subtables}
-    for k, v in raw.items():
-        if k in subs:
-            out[k] = _convert_table(v, subs[k], factor)
-            continue
-        kind = spec.key(k).unit
-        if kind is None or isinstance(v, (str, bool)):
-            out[k] = v
-        elif isinstance(v, list):
-            out[k] = [x / factor(kind) for x in v]
-        else:
-            out[k] = v / factor(kind)
-    return out
-
-
 def write_in(system: str, folder: Path) -> Path:
-    """The default vehicle's TOML and CSV rewritten in ``system``."""
-    units = unit_system(system)
-    src = default_vehicle_path()
-    doc = tomllib.loads(src.read_text())
-    lines = []
-    for spec in schema.TABLES:
-        if spec.name not in doc:
-            continue
-        items = doc[spec.name] if spec.array else [doc[spec.name]]
-        for item in items:
-            t = _convert_table(item, spec, units.factor)
-            if spec.name == "vehicle":
-                t["units"] = system
-            lines.append(spec.header)
-            lines += [f"{k} = {_toml_value(v)}" for k, v in t.items() if not isinstance(v, dict)]
-            for k, v in t.items():
-                if isinstance(v, dict):
-                    lines.append(f"[{spec.name}.{k}]")
-                    lines += [f"{a} = {_toml_value(b)}" for a, b in v.items()]
-    (folder / "v.toml").write_text("\n".join(lines) + "\n")
-    kinds = {c: k for c, k, _ in schema.CSV_COLUMNS}
-    rows = [ln for ln in (src.parent / "default_stations.csv").read_text().splitlines()
-            if ln.strip() and not ln.startswith("#")]
-    head = rows[0].split(",")
-    out = [rows[0]]
-    for r in rows[1:]:
-        cells = r.split(",", len(head) - 1)
-        out.append(",".join(repr(float(c) / units.factor(kinds[h])) if kinds.get(h) else c
-                            for h, c in zip(head, cells)))
-    (folder / "default_stations.csv").write_text("\n".join(out) + "\n")
-    return folder / "v.toml"
+    """The default vehicle's TOML and CSV rewritten in ``system``
+    (:func:`tests.conftest.vehicle_in_units`)."""
+    return vehicle_in_units(default_vehicle_path(), folder, system)
 
 
 SYSTEMS = ("SI", "US-ft", "US-in")

@@ -122,6 +122,37 @@ def _rigid_check(fm) -> Check:
                  "round-off of a 4x4 eigenproblem")
 
 
+def hand_rigid_roots(model, thrust: float, cond) -> tuple[np.ndarray, float, float]:
+    r"""Rigid short period with aerodynamics and thrust, derived by hand.
+
+    Translation ``y`` of the CG and pitch ``theta`` about it, the normal force
+    ``N_alpha alpha_T`` at the centre of pressure, ``alpha_T = -theta - y'/V``, the
+    thrust ``T`` along the body axis (its lateral component ``-T theta``; through the CG,
+    no moment):
+
+        M y''     = N alpha_T - T theta
+        I theta'' = N (x_cp - x_cg) alpha_T
+
+    With ``v = y'``, ``mu = N (x_cg - x_cp) / I``, ``a = N / (M V)``, ``b = T / (M V)``:
+    ``det [[M s + N/V, N + T], [N (x_cp - x_cg) / V, I s^2 + N (x_cp - x_cg)]] = 0``
+    gives ``s^3 + a s^2 - mu s + mu b = 0``.
+
+    ``N`` and ``x_cp`` from the outer mould line by hand: the running load
+    ``2 q dS/dx`` is constant between the profile's breaks (nose tip, bay mid-stations;
+    :mod:`loads.environment.aerodynamics`), so ``N = 2 q S_end`` (telescoping) and ``x_cp
+    = sum_k dS_k (x_k + x_k+1) / 2 / S_end``; ``M``, ``I``, ``x_cg`` of the stick model.
+    """
+    p = model.mass_properties()
+    st = np.asarray(model.stations, float)
+    xs = np.concatenate([[st[0]], 0.5 * (st[:-1] + st[1:])])
+    S = np.pi * np.concatenate([[0.0], model.diameter]) ** 2 / 4
+    N = 2 * cond.dynamic_pressure * S[-1]
+    x_cp = float(np.sum(np.diff(S) * 0.5 * (xs[:-1] + xs[1:])) / S[-1])
+    mu = N * (p.cg - x_cp) / p.pitch_inertia
+    MV = p.mass * cond.velocity
+    return np.roots([1.0, N / MV, -mu, mu * thrust / MV]), mu, x_cp
+
+
 def _open_loop_check(vehicle: Vehicle) -> Check:
     """The fin-stabilized variant (no autopilot, fixed nozzles, the last bay flared to
     6 m: the flare's slender-body lift stands for fins) with its elastic modes made very
@@ -144,15 +175,7 @@ def _open_loop_check(vehicle: Vehicle) -> Check:
                                 for s in cfg.model.slosh))
     T = fin.phase(cond.time).thrust
     m = build(model, T, cfg.thrust_station, cond, None, n_modes=4)
-    p = model.mass_properties()
-    st = np.asarray(model.stations, float)
-    xs = np.concatenate([[st[0]], 0.5 * (st[:-1] + st[1:])])
-    S = np.pi * np.concatenate([[0.0], model.diameter]) ** 2 / 4
-    N = 2 * cond.dynamic_pressure * S[-1]
-    x_cp = float(np.sum(np.diff(S) * 0.5 * (xs[:-1] + xs[1:])) / S[-1])
-    mu = N * (p.cg - x_cp) / p.pitch_inertia
-    MV = p.mass * cond.velocity
-    want = np.roots([1.0, N / MV, -mu, mu * T / MV])
+    want, _, _ = hand_rigid_roots(model, T, cond)
     got = np.linalg.eigvals(m.A)
     err = max(float(np.min(np.abs(got - s)) / abs(s)) for s in want)
     return Check("fin-stabilized open loop, elastic modes stiffened: rigid poles (weathercock "
