@@ -19,6 +19,7 @@ from typing import Any, Literal
 
 from fem.errors import InputError, ModelError
 from loads.campaign import default_campaign_path, load_campaign, run_campaign
+from loads.campaign.dask_backend import ClusterLost
 from loads.options import Options, merged
 from loads.report.campaign import campaign_output
 from loads.report.check import check_output
@@ -44,6 +45,9 @@ def main(argv: list[str] | None = None) -> int:
     except ModuleNotFoundError as err:  # an optional extra is missing: name it
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except ClusterLost as err:  # the finished cases are stored: a rerun resumes
+        print(f"error: {err}", file=sys.stderr)
+        return 1
     except BrokenPipeError:  # output piped into head & co.
         sys.stderr.close()
         return 0
@@ -99,6 +103,9 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--scheduler", default=None,
                    help="Dask scheduler address, e.g. tcp://host:8786 (needs the "
                         "[distributed] extra)")
+    c.add_argument("--worker-wait", type=float, default=60.0, metavar="S",
+                   help="on Dask, seconds the cluster may have no worker before the run "
+                   "stops naming the cases not done (default 60)")
     c.add_argument("--retry-failed", action="store_true",
                    help="recompute cases whose stored result is an error")
     c.add_argument("--json", action="store_true",
@@ -234,7 +241,8 @@ def _campaign(args: argparse.Namespace) -> int:
     out = Path(args.out)
     progress = not args.json and sys.stderr.isatty()
     result = run_campaign(campaign, out / "store" if args.store is None else args.store,
-                          args.workers, args.scheduler, progress, args.retry_failed)
+                          args.workers, args.scheduler, progress, args.retry_failed,
+                          worker_wait_s=args.worker_wait)
     _emit(campaign_output(result, out), args.json)
     if result.failed:
         print(f"error: {len(result.failed)} of {len(campaign.cases)} cases failed: "

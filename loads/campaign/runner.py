@@ -24,8 +24,8 @@ from typing import Any
 from tqdm.auto import tqdm
 
 from fem import checks
-from fem.errors import InputError
 from loads.campaign.cases import ANALYSES, CaseOutput
+from loads.campaign.dask_backend import on_dask
 from loads.campaign.spec import Campaign, Case
 from loads.campaign.store import (
     Record,
@@ -111,7 +111,8 @@ PENDING = "being computed by another run"
 
 def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
                  scheduler: Any = None, progress: bool = True,
-                 retry_failed: bool = False, wait_s: float = 600.0) -> CampaignResult:
+                 retry_failed: bool = False, wait_s: float = 600.0,
+                 worker_wait_s: float = 60.0) -> CampaignResult:
     """Run every case not already in ``store``.
 
     Parameters
@@ -123,6 +124,9 @@ def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
     retry_failed : recompute cases whose stored record is an error
     wait_s : how long (s) to wait, once this run's own cases are done, for the cases
         another run is computing; those still missing are reported as ``pending``
+    worker_wait_s : on Dask, how long (s) the cluster may have no worker before the run
+        stops (:class:`~loads.campaign.dask_backend.ClusterLost`, naming the cases not
+        done; the finished ones are stored)
 
     The store is created and proven writable before any case runs (an
     :class:`~fem.errors.InputError` otherwise), and the temporary files of killed runs
@@ -131,6 +135,7 @@ def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
     """
     checks.integer("workers", workers, minimum=1)
     checks.non_negative("wait_s", wait_s)
+    checks.positive("worker_wait_s", worker_wait_s)
     store = check_store(Path(store))
     clean_temporaries(store)
     version = package_version()
@@ -153,7 +158,7 @@ def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
         while todo:
             mine = _claimed(todo, store, keys, digest, retry_failed, records, busy, held)
             for case, rec in _executor(mine, len(todo), vehicle, keys, workers, scheduler,
-                                       progress, campaign.name):
+                                       progress, campaign.name, worker_wait_s):
                 records[case.name] = _stored(store, rec)
                 release(store, rec.key)
                 held.discard(rec.key)
@@ -243,14 +248,15 @@ def _stored(store: Path, record: Record) -> Record:
 
 
 def _executor(cases: Iterable[Case], total: int, vehicle: Vehicle, keys: dict[str, str],
-              workers: int, scheduler: Any, progress: bool,
-              label: str) -> Iterable[tuple[Case, Record]]:
+              workers: int, scheduler: Any, progress: bool, label: str,
+              worker_wait_s: float) -> Iterable[tuple[Case, Record]]:
     """Yield ``(case, record)`` as cases finish; ``cases`` is read lazily (at most
     ``workers`` cases ahead of those finished), except on Dask, which gets them all."""
     bar = tqdm(total=total, desc=label, unit="case", disable=not progress or not total)
     try:
         if scheduler is not None:
-            yield from _on_dask(list(cases), vehicle, keys, scheduler, bar)
+            yield from on_dask(execute, list(cases), vehicle, keys, scheduler, bar,
+                               worker_wait_s)
         elif workers == 1:
             for c in cases:
                 rec = execute(c, vehicle, keys[c.name])
@@ -310,28 +316,3 @@ def _watch_parent(parent: int, every_s: float = 0.5) -> None:
     while os.getppid() == parent:
         time.sleep(every_s)
     os._exit(1)
-
-
-def _on_dask(cases: Sequence[Case], vehicle: Vehicle, keys: dict[str, str], scheduler: Any,
-             bar: Any) -> Iterable[tuple[Case, Record]]:
-    try:
-        from dask.distributed import Client  # noqa: PLC0415 - optional [distributed] extra
-        from dask.distributed import as_completed as dask_completed  # noqa: PLC0415
-    except ImportError:
-        raise InputError("scheduler", str(scheduler),
-                         "needs dask.distributed: pip install 'missile-dynamics[distributed]'"
-                         ) from None
-    own = not isinstance(scheduler, Client)
-    client = Client(scheduler) if own else scheduler
-    try:
-        vehicle_f = client.scatter(vehicle, broadcast=True)
-        # pure=False: a case is not re-used by Dask's own cache; the store does that.
-        futures = {client.submit(execute, c, vehicle_f, keys[c.name], pure=False,
-                                 key=f"case-{i}-{keys[c.name]}"): c
-                   for i, c in enumerate(cases)}
-        for f in dask_completed(futures):
-            bar.update()
-            yield futures[f], f.result()
-    finally:
-        if own:
-            client.close()
