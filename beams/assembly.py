@@ -9,7 +9,7 @@ import numpy as np
 from scipy import sparse
 
 from beams import element
-from beams.mesh import Mesh, build_mesh
+from beams.mesh import Mesh, build_mesh, station_key
 from fem import ElementTable, Supports, assemble
 
 if TYPE_CHECKING:
@@ -58,7 +58,13 @@ class Assembled:
 
 
 def assemble_model(model: StickModel, extra_stations: tuple[float, ...] = ()) -> Assembled:
-    """Mesh ``model`` (nodes at every attachment and at ``extra_stations``) and assemble."""
+    """Mesh ``model`` (nodes at every attachment and at ``extra_stations``) and assemble
+    (once per model and stations: the result is shared, read-only)."""
+    return model.memoized(("assembled", station_key(extra_stations)),
+                          lambda: _assemble(model, extra_stations))
+
+
+def _assemble(model: StickModel, extra_stations: tuple[float, ...]) -> Assembled:
     stations = list(model.node_stations()) + list(extra_stations)
     mesh = build_mesh(
         model.stations, model.elements_per_bay, np.array(stations, float),

@@ -127,7 +127,16 @@ def axial_condition(model: StickModel, asm: Assembled, a: float,
                     thrust_station: float | None, n_rigid: int) -> AxialState:
     """The axial state of ``model`` (assembled as ``asm``) under axial acceleration ``a``:
     a fixed-direction reaction at ``thrust_station`` (default the aft end) when the
-    model is supported (``n_rigid == 0``), a follower thrust there when it is free."""
+    model is supported (``n_rigid == 0``), a follower thrust there when it is free.
+    Built once per model, mesh and condition (shared, read-only: see
+    :meth:`StickModel.memoized`)."""
+    key = ("axial", float(a), thrust_station, n_rigid, asm.mesh.x.tobytes())
+    return model.memoized(key, lambda: _axial_condition(model, asm, a, thrust_station,
+                                                        n_rigid))
+
+
+def _axial_condition(model: StickModel, asm: Assembled, a: float,
+                     thrust_station: float | None, n_rigid: int) -> AxialState:
     rhoA = asm.rhoA  # line masses included
     if n_rigid == 0:
         station = model.stations[-1] if thrust_station is None else thrust_station

@@ -57,17 +57,20 @@ def _coefficients(phi: np.ndarray, L: np.ndarray) -> np.ndarray:
     is ``gamma = -Phi c3 / (2 L)`` (from ``EI psi'' = -KAG gamma``), so
     ``psi = u' - gamma = (c1 + 2 c2 xi + (3 xi^2 + Phi/2) c3) / L``. Evaluating
     ``u, psi`` at both ends gives ``d = C c``; this returns ``C^-1``.
+
+    Solved in closed form (not a batched ``inv``: the same numbers, without a LAPACK
+    call per element, which dominates a campaign case once its modes are reused):
+    ``c3 = (2 u1 + L psi1 - 2 u2 + L psi2) / (1 + Phi)``, ``c1 = L psi1 - Phi c3 / 2``,
+    ``c2 = u2 - u1 - L psi1 + (Phi / 2 - 1) c3``, ``c0 = u1``.
     """
-    n = len(L)
-    C = np.zeros((n, 4, 4))
-    C[:, 0, 0] = 1.0
-    C[:, 1, 1] = 1.0 / L
-    C[:, 1, 3] = 0.5 * phi / L
-    C[:, 2, :] = 1.0
-    C[:, 3, 1] = 1.0 / L
-    C[:, 3, 2] = 2.0 / L
-    C[:, 3, 3] = (3.0 + 0.5 * phi) / L
-    return np.linalg.inv(C)
+    L = np.asarray(L, float)
+    phi = np.broadcast_to(np.asarray(phi, float), L.shape)
+    zero, one = np.zeros_like(L), np.ones_like(L)
+    r3 = np.stack([2 * one, L, -2 * one, L], axis=-1) / (1.0 + phi)[:, None]
+    r0 = np.stack([one, zero, zero, zero], axis=-1)
+    r1 = np.stack([zero, L, zero, zero], axis=-1) - 0.5 * phi[:, None] * r3
+    r2 = np.stack([-one, -L, one, zero], axis=-1) + (0.5 * phi - 1.0)[:, None] * r3
+    return np.stack([r0, r1, r2, r3], axis=1)
 
 
 def shape_functions(

@@ -140,3 +140,8 @@ def _merge(points: np.ndarray, exact: np.ndarray, span: float) -> np.ndarray:
     order = np.lexsort((~is_exact, cluster))
     first = np.concatenate([[True], np.diff(cluster[order]) > 0])
     return pts[order][first]
+
+
+def station_key(stations) -> tuple[float, ...]:
+    """``stations`` as a hashable key (floats; an array or any sequence)."""
+    return tuple(float(x) for x in np.ravel(np.asarray(stations, float)))

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from beams.attachments import Clamp, GroundSpring, Joint, LineMass, PointMass, SloshMass
-from beams.mesh import MERGE_TOL
+from beams.mesh import MERGE_TOL, station_key
 from fem.checks import finite, integer, number, positive, real_array
 from fem.errors import InputError
 
@@ -88,6 +88,11 @@ class StickModel:
     clamps: tuple[Clamp, ...] = ()
     line_masses: tuple[LineMass, ...] = ()  # last: positional construction unchanged
     name: str = field(default="", compare=False)
+    # Solutions of this (immutable) model already computed: meshes and matrices, modes,
+    # mass properties. A campaign of wind or damping cases asks for the same ones in
+    # every case; they are kept per instance (a derived model starts empty) and never
+    # pickled (a worker process builds its own).
+    _memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         x = np.atleast_1d(real_array("stations", self.stations))
@@ -125,6 +130,19 @@ class StickModel:
         for j in self.joints:
             if j.x <= x[0] or j.x >= x[-1]:
                 raise InputError("joint x", j.x, f"must be inside the beam ({x[0]}, {x[-1]})")
+
+    def __getstate__(self) -> dict:
+        return self.__dict__ | {"_memo": {}}
+
+    def memoized(self, key: tuple, compute):
+        """``compute()``, computed once per ``key`` for this model (a few dozen kept, the
+        oldest dropped first). The results are shared: nothing may modify them."""
+        memo = self._memo
+        if key not in memo:
+            while len(memo) >= MEMO_SIZE:
+                memo.pop(next(iter(memo)))
+            memo[key] = compute()
+        return memo[key]
 
     # --- construction ------------------------------------------------------------
 
@@ -189,8 +207,11 @@ class StickModel:
         return replace(self, rhoI=np.zeros_like(self.rhoI), line_masses=lines)
 
     def free(self) -> StickModel:
-        """The same vehicle with every support (clamps, springs to ground) removed."""
-        return replace(self, clamps=(), springs=())
+        """The same vehicle with every support (clamps, springs to ground) removed (the
+        same instance on every call, so that its solutions are kept too)."""
+        if not (self.clamps or self.springs):
+            return self
+        return self.memoized(("free",), lambda: replace(self, clamps=(), springs=()))
 
     def attachments(self) -> tuple:
         """The items at one station each (line masses, which span two, are apart)."""
@@ -228,13 +249,15 @@ class StickModel:
         """Lowest ``n`` modes (rigid-body modes first). See :func:`beams.modes.solve_modes`."""
         from beams.modes import solve_modes  # noqa: PLC0415 - it imports this module
 
-        return solve_modes(self, n, axial_acceleration, thrust_station, stations)
+        key = ("modes", n, axial_acceleration, thrust_station, station_key(stations))
+        return self.memoized(key, lambda: solve_modes(self, n, axial_acceleration,
+                                                      thrust_station, stations))
 
     def mass_properties(self) -> MassProperties:
         """Total mass, CG station and pitch inertia about the CG."""
         from beams.properties import mass_properties  # noqa: PLC0415 - it imports this module
 
-        return mass_properties(self)
+        return self.memoized(("mass_properties",), lambda: mass_properties(self))
 
     def static(self, forces=(), moments=(), distributed=None, axial_acceleration: float = 0.0,
                thrust_station: float | None = None, stations=()) -> StaticResponse:
@@ -243,6 +266,12 @@ class StickModel:
 
         return solve_static(self, forces, moments, distributed, axial_acceleration,
                             thrust_station, stations)
+
+
+#: Solutions kept per model (:meth:`StickModel.memoized`): a campaign case asks for a
+#: handful (modes on one or two meshes, their matrices); the bound caps the memory of a
+#: script that sweeps mode counts or meshes on one model.
+MEMO_SIZE = 32
 
 
 def check_station(model: StickModel, field_name: str, x: float) -> float:

@@ -27,6 +27,7 @@ fem.errors.InputError: release option n_mode = 6: unknown; did you mean 'n_modes
 from __future__ import annotations
 
 import difflib
+import functools
 import types
 import typing
 from collections.abc import Mapping
@@ -62,7 +63,7 @@ class Options:
     analysis: typing.ClassVar[str] = ""
 
     def __post_init__(self) -> None:
-        hints = typing.get_type_hints(type(self))
+        hints = _hints(type(self))
         for f in fields(self):
             value = getattr(self, f.name)
             checked = _check_value(f"{self.analysis} option {f.name}", value, hints[f.name],
@@ -75,6 +76,13 @@ class Options:
 
     def as_dict(self) -> dict[str, Any]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+@functools.cache
+def _hints(cls: type) -> dict[str, Any]:
+    """The resolved field types of an options class (resolving them costs milliseconds,
+    and a campaign builds its cases' options thousands of times)."""
+    return typing.get_type_hints(cls)
 
 
 def merged(options: O, overrides: Mapping[str, Any] | None = None) -> O:

@@ -131,3 +131,20 @@ def test_consistent_load_totals(phi):
     f = element.consistent_load(np.array([3.0]), np.array([3.0]), L, np.array([phi]))[0]
     assert f[0] + f[2] == pytest.approx(6.0, rel=1e-14)
     assert f[1] + f[3] + f[2] * 2.0 == pytest.approx(3.0 * 2.0**2 / 2, rel=1e-14)
+
+
+def test_closed_form_coefficients_invert_the_end_value_matrix():
+    # d = C c with the rows u(0), psi(0), u(1), psi(1) of the docstring; the closed form
+    # must be C^-1 to round-off (checked against LAPACK's inverse, 1e-12 relative)
+    from beams.element import _coefficients
+    rng = np.random.default_rng(5)
+    L = rng.uniform(0.05, 3.0, 50)
+    phi = np.concatenate([[0.0], rng.uniform(0.0, 5.0, 49)])
+    C = np.zeros((50, 4, 4))
+    C[:, 0, 0] = 1.0
+    C[:, 1, 1], C[:, 1, 3] = 1.0 / L, 0.5 * phi / L
+    C[:, 2, :] = 1.0
+    C[:, 3, 1], C[:, 3, 2], C[:, 3, 3] = 1.0 / L, 2.0 / L, (3.0 + 0.5 * phi) / L
+    got = _coefficients(phi, L)
+    assert np.allclose(got @ C, np.eye(4), atol=1e-12)
+    assert np.allclose(got, np.linalg.inv(C), rtol=1e-12, atol=1e-12 * L.max())

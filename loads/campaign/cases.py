@@ -22,6 +22,7 @@ from loads.analyses.ground_wind import ground_wind_loads
 from loads.analyses.modes import modes_analysis
 from loads.analyses.release import launch_in_wind
 from loads.analyses.shock import shock_analysis
+from loads.analyses.thrust import release_study
 from loads.options import (
     FlightOptions,
     GroundWindOptions,
@@ -29,6 +30,7 @@ from loads.options import (
     Options,
     ReleaseOptions,
     ShockOptions,
+    ThrustOptions,
 )
 from loads.response.shock_bounds import METHODS
 from loads.vehicle import Vehicle
@@ -171,6 +173,24 @@ def gust_case(vehicle: Vehicle, options: Options) -> CaseOutput:
          Scalar("peak_engine_angle_deg", None, float(np.degrees(np.abs(g.delta).max())))))
 
 
+def thrust_case(vehicle: Vehicle, options: Options) -> CaseOutput:
+    """Thrust build-up and release on the longitudinal analog (seed 001 Fig. 22): the
+    largest post-release compression and tension of each spring over cases A-D (the
+    release thresholds are options; the rise time is the vehicle parameter
+    ``rise_time``). Stations are the springs' (nose to tail)."""
+    assert isinstance(options, ThrustOptions)
+    if vehicle.longitudinal is None:
+        raise ModelError(f"thrust case: the vehicle '{vehicle.name}' has no [longitudinal] "
+                         "table")
+    st = release_study(vehicle, options)
+    x = np.asarray(st.stations, float)
+    comp = np.max([c.max_compression for c in st.cases], axis=0)
+    tens = np.max([c.max_tension for c in st.cases], axis=0)
+    return CaseOutput((_station("thrust_max_compression", "force", x, comp),
+                       _station("thrust_max_tension", "force", x, tens)),
+                      (Scalar("peak_compression", "force", float(comp.max())),))
+
+
 #: Analyses a case can name: ``f(vehicle, options) -> CaseOutput``, and the options class
 #: each takes (a case's parameters are fields of it).
 ANALYSES: dict[str, Callable[[Vehicle, Options], CaseOutput]] = {
@@ -179,6 +199,7 @@ ANALYSES: dict[str, Callable[[Vehicle, Options], CaseOutput]] = {
     "shock": shock_case,
     "gust": gust_case,
     "modes": modes_case,
+    "thrust": thrust_case,
 }
 OPTIONS: dict[str, type[Options]] = {
     "release": ReleaseOptions,
@@ -186,4 +207,5 @@ OPTIONS: dict[str, type[Options]] = {
     "shock": ShockOptions,
     "gust": FlightOptions,
     "modes": ModesOptions,
+    "thrust": ThrustOptions,
 }

@@ -11,6 +11,7 @@ import numpy as np
 from fem.errors import InputError, ModelError
 from loads.campaign.runner import CampaignResult
 from loads.campaign.spec import Case
+from loads.campaign.statistics import OutputStatistics, output_statistics
 from loads.campaign.store import Record
 from loads.frames import to_frame
 
@@ -97,3 +98,27 @@ def envelopes(result: CampaignResult | Iterable[tuple[Case, Record]]) -> dict[st
                              tuple(names[i] for i in i_max), tuple(names[i] for i in i_min),
                              tuple(names), units.label(kind) if units else "")
     return env
+
+
+def monte_carlo_statistics(result: CampaignResult) -> dict[str, dict[str, OutputStatistics]]:
+    """Statistics of every station-wise output of each Monte-Carlo set of the campaign,
+    over its successful cases (:func:`loads.campaign.statistics.output_statistics`, at
+    the campaign's ``[statistics]`` levels): ``{group: {output: statistics}}``. A set
+    with fewer than two successful cases has none (its failures are in ``result``)."""
+    camp = result.campaign
+    records = dict(zip((c.name for c in camp.cases), result.records))
+    out: dict[str, dict[str, OutputStatistics]] = {}
+    for group, cases in camp.groups().items():
+        ok = [(c, records[c.name]) for c in cases if records[c.name].ok]
+        if len(ok) < 2:
+            continue
+        stats_of = {}
+        for name, env in envelopes(ok).items():
+            enveloped = set(env.cases)
+            vals = np.stack([np.asarray(r.output.output(name).values, float)
+                             for c, r in ok if c.name in enveloped])
+            stats_of[name] = output_statistics(name, env.kind, env.stations, vals,
+                                               env.cases, camp.statistics.levels,
+                                               camp.vehicle.units.label(env.kind))
+        out[group] = stats_of
+    return out

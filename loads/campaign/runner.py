@@ -44,12 +44,15 @@ from loads.vehicle import Vehicle
 
 
 def execute(case: Case, vehicle: Vehicle, key: str = "") -> Record:
-    """Run one case and return its record (never raises for a failing analysis: the
-    error is recorded, and so is an output holding NaN or infinity, by name). A
-    module-level function, so process pools and Dask can ship it."""
+    """Run one case on ``vehicle`` (with the case's vehicle parameters applied) and
+    return its record (never raises for a failing analysis: the error is recorded, and
+    so is an output holding NaN or infinity, by name). A module-level function, so
+    process pools and Dask can ship it. Cases run on one vehicle object share its
+    configurations and modal solutions (:meth:`Vehicle.configuration`)."""
     t0 = time.perf_counter()
     try:
-        output = ANALYSES[case.analysis](vehicle, case.options(vehicle))
+        own = case.vehicle(vehicle)
+        output = ANALYSES[case.analysis](own, case.options(own))
         status, error = "ok", ""
         bad = output.non_finite()
         if bad is not None:
@@ -270,21 +273,37 @@ def _executor(cases: Iterable[Case], total: int, vehicle: Vehicle, keys: dict[st
 
 def _in_pool(cases: Iterator[Case], vehicle: Vehicle, keys: dict[str, str], workers: int,
              bar: Any) -> Iterable[tuple[Case, Record]]:
-    with ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent,
-                             initargs=(os.getpid(),)) as pool:
+    with ProcessPoolExecutor(max_workers=workers, initializer=_start_worker,
+                             initargs=(os.getpid(), vehicle)) as pool:
         running: dict[Any, Case] = {}
         while True:
             while len(running) < workers:
                 c = next(cases, None)
                 if c is None:
                     break
-                running[pool.submit(execute, c, vehicle, keys[c.name])] = c
+                running[pool.submit(_execute_held, c, keys[c.name])] = c
             if not running:
                 return
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for f in done:
                 bar.update()
                 yield running.pop(f), f.result()
+
+
+# The vehicle of a pool worker, sent once when the worker starts: every case the worker
+# runs then uses the same object, so its configurations and modes are solved once per
+# worker (shipping the vehicle with each case would give each a fresh copy).
+_WORKER: dict[str, Vehicle] = {}
+
+
+def _start_worker(parent: int, vehicle: Vehicle) -> None:
+    """Pool worker initializer: hold the campaign's vehicle, die with the parent."""
+    _WORKER["vehicle"] = vehicle
+    _die_with_parent(parent)
+
+
+def _execute_held(case: Case, key: str) -> Record:
+    return execute(case, _WORKER["vehicle"], key)
 
 
 def _die_with_parent(parent: int) -> None:

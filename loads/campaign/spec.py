@@ -32,13 +32,24 @@ from __future__ import annotations
 import itertools
 import json
 import tomllib
-from dataclasses import dataclass, field
+from collections import Counter
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from fem.errors import MISSING, InputError
 from loads.campaign.cases import ANALYSES, OPTIONS
+from loads.campaign.dispersions import MonteCarlo, monte_carlo_from
+from loads.campaign.statistics import StatisticsSpec, statistics_from
+from loads.campaign.variants import (
+    VEHICLE_PARAMETERS,
+    Region,
+    check_parameter,
+    is_vehicle_parameter,
+    regions_from,
+    variant,
+)
 from loads.options import Options, did_you_mean, merged
 from loads.vehicle import Vehicle, default_vehicle, load_vehicle, schema
 
@@ -46,24 +57,38 @@ from loads.vehicle import Vehicle, default_vehicle, load_vehicle, schema
 @dataclass(frozen=True)
 class Case:
     """One load case: ``analysis`` (a key of :data:`loads.campaign.cases.ANALYSES`) with
-    the options ``params`` changes (sorted ``(name, value)`` pairs)."""
+    the parameters ``params`` changes (sorted ``(name, value)`` pairs): options of the
+    analysis, and vehicle parameters (:mod:`loads.campaign.variants`).
+
+    ``group``: the Monte-Carlo set the case was drawn for (statistics are per group;
+    "" for grid and named cases); ``regions``: the regions its vehicle parameters name
+    (they enter the store key: a region moved is another case).
+    """
 
     name: str
     analysis: str
     params: tuple[tuple[str, Any], ...] = ()
+    group: str = ""
+    regions: tuple[Region, ...] = ()
 
     @property
     def parameters(self) -> dict[str, Any]:
         return dict(self.params)
 
     def options(self, vehicle: Vehicle) -> Options:
-        """The case's options on ``vehicle``: its file settings, then the parameters."""
+        """The case's options on ``vehicle``: its file settings, then the parameters
+        that are options (not vehicle parameters)."""
         cls = OPTIONS[self.analysis]
+        own = {k: v for k, v in self.params if not is_vehicle_parameter(k)}
         try:
-            return merged(vehicle.options(cls), self.parameters)
+            return merged(vehicle.options(cls), own)
         except InputError as err:
             raise InputError(f"case '{self.name}' {err.field}", err.value,
                              err.expected) from None
+
+    def vehicle(self, vehicle: Vehicle) -> Vehicle:
+        """``vehicle`` with the case's vehicle parameters applied (itself if none)."""
+        return variant(vehicle, self.parameters, self.regions, f"case '{self.name}'")
 
 
 @dataclass(frozen=True)
@@ -77,17 +102,44 @@ class Campaign:
     name: str
     cases: tuple[Case, ...]
     vehicle: Vehicle = field(default_factory=default_vehicle)
+    regions: tuple[Region, ...] = ()
+    monte_carlo: tuple[MonteCarlo, ...] = ()
+    statistics: StatisticsSpec = field(default_factory=lambda: StatisticsSpec())
 
     def __post_init__(self) -> None:
         names = [c.name for c in self.cases]
-        dup = sorted({n for n in names if names.count(n) > 1})
+        counts = Counter(names)
+        dup = sorted(n for n, k in counts.items() if k > 1)
         if dup:
-            raise InputError("case names", dup, "must be unique in a campaign")
+            raise InputError("case names", dup[:5], "must be unique in a campaign")
+        object.__setattr__(self, "cases", tuple(self._checked(c) for c in self.cases))
+
+    def _checked(self, c: Case) -> Case:
+        """``c`` validated on the vehicle (every parameter an option of its analysis or
+        a vehicle parameter), with the regions its parameters name attached."""
+        if c.analysis not in ANALYSES:
+            raise InputError(f"case '{c.name}' analysis", c.analysis,
+                             "unknown" + did_you_mean(c.analysis, ANALYSES))
+        known = OPTIONS[c.analysis].field_names()
+        used = []
+        for k, v in c.params:
+            if is_vehicle_parameter(k):
+                check_parameter(k, v, self.regions, f"case '{c.name}'")
+                region = k.partition(".")[2]
+                used += [r for r in self.regions if r.name == region]
+            elif k not in known:
+                raise InputError(f"case '{c.name}' {c.analysis} option {k}", v, "unknown"
+                                 + did_you_mean(k, known + VEHICLE_PARAMETERS))
+        c.options(self.vehicle)
+        return replace(c, regions=tuple(sorted(set(used), key=lambda r: r.name)))
+
+    def groups(self) -> dict[str, list[Case]]:
+        """The cases of each Monte-Carlo set, by group label, in campaign order."""
+        out: dict[str, list[Case]] = {}
         for c in self.cases:
-            if c.analysis not in ANALYSES:
-                raise InputError(f"case '{c.name}' analysis", c.analysis,
-                                 "unknown" + did_you_mean(c.analysis, ANALYSES))
-            c.options(self.vehicle)
+            if c.group:
+                out.setdefault(c.group, []).append(c)
+        return out
 
 def make_case(name: str, analysis: str, **params: Any) -> Case:
     """A :class:`Case` with parameters given as keywords (JSON-able values)."""
@@ -115,6 +167,20 @@ def grid(analysis: str, name: str, **params: Any) -> list[Case]:
             raise InputError("grid name", name, f"is not a valid format string: {err}"
                              ) from None
         out.append(make_case(label, analysis, **p))
+    return out
+
+
+def group_label(mc: MonteCarlo, index: int) -> str:
+    """The label of the ``index``-th Monte-Carlo set (its statistics are filed under it)."""
+    return f"monte_carlo #{index + 1} ({mc.analysis}, {mc.cases} cases)"
+
+
+def monte_carlo_cases(mc: MonteCarlo, group: str) -> list[Case]:
+    """The cases of a Monte-Carlo set, named and grouped."""
+    out = []
+    for i, params in enumerate(mc.case_parameters()):
+        c = make_case(mc.case_name(i + 1, params), mc.analysis, **params)
+        out.append(replace(c, group=group))
     return out
 
 
@@ -146,7 +212,7 @@ def load_campaign(path: str | Path, vehicle: Vehicle | None = None) -> Campaign:
         if table not in schema.CAMPAIGN_TABLES and table not in vehicle_tables:
             raise InputError(f"{path.name} [{table}]", "table", "unknown table"
                              + did_you_mean(table, schema.CAMPAIGN_TABLES))
-    for table in ("case", "grid"):
+    for table in ("case", "grid", "monte_carlo"):
         if table in doc and not (isinstance(doc[table], list)
                                  and all(isinstance(t, dict) for t in doc[table])):
             raise InputError(f"{path.name} [[{table}]]", "table", "must be an array of "
@@ -168,10 +234,19 @@ def load_campaign(path: str | Path, vehicle: Vehicle | None = None) -> Campaign:
         analysis = _analysis(path, f"[[case]] #{i + 1}", c.pop("analysis", None))
         name = c.pop("name", f"case {i + 1}")
         cases.append(make_case(str(name), analysis, **c))
+    regions = regions_from(doc.get("regions"), f"{path.name} [regions]")
+    sets = []
+    for i, t in enumerate(doc.get("monte_carlo", [])):
+        mc = monte_carlo_from(t, f"{path.name} [[monte_carlo]] #{i + 1}")
+        sets.append(mc)
+        cases += monte_carlo_cases(mc, group_label(mc, i))
     if not cases:
-        raise InputError(f"{path.name} [[case]]/[[grid]]", None, "declares no case")
+        raise InputError(f"{path.name} [[case]]/[[grid]]/[[monte_carlo]]", None,
+                         "declares no case")
+    stats_spec = statistics_from(doc.get("statistics"), f"{path.name} [statistics]")
     try:
-        return Campaign(str(head.get("name", path.stem)), tuple(cases), vehicle)
+        return Campaign(str(head.get("name", path.stem)), tuple(cases), vehicle,
+                        regions, tuple(sets), stats_spec)
     except InputError as err:
         raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
 

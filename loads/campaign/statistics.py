@@ -100,3 +100,157 @@ def tolerance_limit(loads, probability: float = 0.9987, confidence: float = 0.5
     bound = None if r is None else float(np.sort(x)[n - r])
     return ToleranceLimit(p, c, n, mean, std, float(x.max()), k, mean + k * std, bound,
                           cases_needed(p, c))
+
+
+@dataclass(frozen=True)
+class Level:
+    """A tolerance level: ``probability`` (of the population below the limit) and
+    ``confidence``; ``label`` as loads engineers write it, e.g. ``"P99.87/50"``."""
+
+    probability: float
+    confidence: float
+
+    def __post_init__(self) -> None:
+        _levels(self.probability, self.confidence)
+
+    @property
+    def label(self) -> str:
+        return f"P{100 * self.probability:g}/{100 * self.confidence:g}"
+
+    @classmethod
+    def parse(cls, text: str, where: str = "level") -> Level:
+        """``"P99.87/50"`` (percentages) as a :class:`Level`."""
+        t = text.strip() if isinstance(text, str) else ""
+        try:
+            p, c = t[1:].split("/") if t[:1] in "Pp" and t else ("", "")
+            return cls(float(p) / 100, float(c) / 100)
+        except (ValueError, InputError):
+            raise InputError(where, text, "must read P<percent>/<confidence percent>, "
+                             "e.g. \"P99.87/50\" or \"P99/90\"") from None
+
+
+#: The design levels of launch-vehicle loads: the 3-sigma load at 50 % confidence and
+#: P99/90 (NASA-HDBK-7005 and common practice).
+DEFAULT_LEVELS = (Level(0.9987, 0.5), Level(0.99, 0.9))
+
+
+@dataclass(frozen=True)
+class StatisticsSpec:
+    """The ``[statistics]`` table of a campaign: the tolerance ``levels`` reported."""
+
+    levels: tuple[Level, ...] = DEFAULT_LEVELS
+
+    def __post_init__(self) -> None:
+        if not self.levels or not all(isinstance(v, Level) for v in self.levels):
+            raise InputError("[statistics] levels", self.levels, "needs one Level or more")
+
+
+def statistics_from(table, where: str = "[statistics]") -> StatisticsSpec:
+    """``[statistics]`` of a campaign file: ``levels = ["P99.87/50", "P99/90"]``."""
+    if table is None:
+        return StatisticsSpec()
+    if not isinstance(table, dict):
+        raise InputError(where, table, "must be a table")
+    unknown = set(table) - {"levels"}
+    if unknown:
+        key = sorted(unknown)[0]
+        raise InputError(f"{where} {key}", table[key], "unknown key; [statistics] takes levels")
+    raw = table.get("levels", [v.label for v in DEFAULT_LEVELS])
+    if not isinstance(raw, list) or not raw:
+        raise InputError(f"{where} levels", raw, "must be a non-empty list such as "
+                         "[\"P99.87/50\", \"P99/90\"]")
+    return StatisticsSpec(tuple(Level.parse(v, f"{where} levels[{i}]")
+                                for i, v in enumerate(raw)))
+
+
+@dataclass(frozen=True)
+class LimitAt:
+    """Tolerance limits of one output along its stations at one level: ``normal``
+    (mean + k s) per station, the factor ``k``, the distribution-free ``order_bound``
+    per station (None when there are fewer than ``cases_needed`` cases) and its
+    ``rank`` (the r-th largest case)."""
+
+    level: Level
+    factor: float
+    normal: np.ndarray
+    order_bound: np.ndarray | None
+    rank: int | None
+    cases_needed: int
+
+
+@dataclass(frozen=True)
+class OutputStatistics:
+    """Statistics of one station-wise output over the ``n`` cases of a Monte-Carlo set:
+    per station the ``mean``, ``std`` (ddof 1), ``maximum`` and the case giving it
+    (``max_case``), and the tolerance ``limits`` at each level; ``cases``: the names of
+    the cases, in the order they were drawn."""
+
+    output: str
+    kind: str
+    stations: np.ndarray
+    n: int
+    mean: np.ndarray
+    std: np.ndarray
+    maximum: np.ndarray
+    max_case: tuple[str, ...]
+    limits: tuple[LimitAt, ...]
+    cases: tuple[str, ...] = ()
+    unit: str = ""
+
+    def rows(self) -> list[dict]:
+        """One row per station: mean, std, max, governing case and every limit."""
+        out = []
+        for i, x in enumerate(self.stations):
+            row = {"station": float(x), "n": self.n, "mean": float(self.mean[i]),
+                   "std": float(self.std[i]), "maximum": float(self.maximum[i]),
+                   "max_case": self.max_case[i]}
+            for lim in self.limits:
+                row[f"{lim.level.label} normal"] = float(lim.normal[i])
+                row[f"{lim.level.label} order"] = (None if lim.order_bound is None
+                                                   else float(lim.order_bound[i]))
+            out.append(row)
+        return out
+
+
+def output_statistics(output: str, kind: str, stations: np.ndarray, values: np.ndarray,
+                      cases: tuple[str, ...], levels: tuple[Level, ...] = DEFAULT_LEVELS,
+                      unit: str = "") -> OutputStatistics:
+    """Statistics of ``values`` (n_cases, n_stations) of the named ``cases``."""
+    v = checks.finite_array(f"{output} values", values)
+    if v.ndim != 2 or v.shape[0] != len(cases) or v.shape[0] < 2:
+        raise InputError(f"{output} values", v.shape, "needs (cases, stations), two cases "
+                         "or more, one name per case")
+    n = v.shape[0]
+    mean, std = v.mean(axis=0), v.std(axis=0, ddof=1)
+    ordered = np.sort(v, axis=0)
+    limits = []
+    for lv in levels:
+        k = tolerance_factor(n, lv.probability, lv.confidence)
+        r = order_statistic_rank(n, lv.probability, lv.confidence)
+        limits.append(LimitAt(lv, k, mean + k * std, None if r is None else ordered[n - r],
+                              r, cases_needed(lv.probability, lv.confidence)))
+    i_max = v.argmax(axis=0)
+    return OutputStatistics(output, kind, np.asarray(stations, float), n, mean, std,
+                            v.max(axis=0), tuple(cases[i] for i in i_max), tuple(limits),
+                            tuple(cases), unit)
+
+
+def convergence(values: np.ndarray, level: Level, counts: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The normal tolerance limit of the first ``n`` cases for growing ``n``, at the
+    station where the limit of all cases is largest: ``(counts, limits)``. A Monte-Carlo
+    set's cases are a prefix-stable sequence (:mod:`loads.campaign.dispersions`), so
+    this is how the limit would have moved had the campaign stopped at ``n`` cases."""
+    v = checks.finite_array("values", values)
+    n_all = v.shape[0]
+    if n_all < 3:
+        raise InputError("values", v.shape, "needs three cases or more for a convergence")
+    k_all = tolerance_factor(n_all, level.probability, level.confidence)
+    j = int(np.argmax(v.mean(axis=0) + k_all * v.std(axis=0, ddof=1)))
+    col = v[:, j]
+    if counts is None:
+        counts = np.unique(np.geomspace(3, n_all, num=min(40, n_all - 2)).astype(int))
+    lim = np.array([col[:m].mean() + tolerance_factor(int(m), level.probability,
+                                                      level.confidence)
+                    * col[:m].std(ddof=1) for m in counts])
+    return np.asarray(counts), lim

@@ -79,10 +79,13 @@ class Record:
 def case_key(case: Case, vehicle: Vehicle, version: str | None = None) -> str:
     """Store key: hash of the analysis, parameters, vehicle content and package version
     (the case's name is a label and does not enter)."""
-    blob = json.dumps({"analysis": case.analysis, "params": case.parameters,
-                       "vehicle": vehicle.digest(),
-                       "version": package_version() if version is None else version,
-                       "format": STORE_FORMAT}, sort_keys=True)
+    body = {"analysis": case.analysis, "params": case.parameters,
+            "vehicle": vehicle.digest(),
+            "version": package_version() if version is None else version,
+            "format": STORE_FORMAT}
+    if case.regions:  # the stations a regional factor applies to are part of the case
+        body["regions"] = {r.name: [r.start, r.end] for r in case.regions}
+    blob = json.dumps(body, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:24]
 
 

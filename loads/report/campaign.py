@@ -8,6 +8,8 @@ import numpy as np
 
 from fem.export import write_table_csv, write_vtu
 from loads.campaign import CampaignResult, Envelope, envelopes
+from loads.campaign.envelopes import monte_carlo_statistics
+from loads.campaign.statistics import OutputStatistics, convergence
 from loads.report import figures
 from loads.report.output import Column, Output, Table
 
@@ -38,7 +40,9 @@ def campaign_output(result: CampaignResult, out: Path) -> Output:
         + (f", {len(result.pending)} still being computed by another run)"
            if result.pending else ")"),
         (Column("case"), Column("analysis"), Column("time", "s", ".2f"), Column("status")),
-        tuple((c.name, c.analysis, r.elapsed_s, _status(r)) for c, r in result.entries()))]
+        _case_rows(result),
+        note="each Monte-Carlo set is one row (its failed cases listed); every case is in "
+             "campaign_cases.csv" if camp.groups() else "")]
     for name, e in env.items():
         unit = u.label(e.kind)
         files.append(write_table_csv(out / f"envelope_{name}.csv", [
@@ -56,6 +60,15 @@ def campaign_output(result: CampaignResult, out: Path) -> Output:
             tuple((row.station, _zero(row.maximum, tiny) / div, row.max_case,
                    _zero(row.minimum, tiny) / div, row.min_case) for row in e.rows()),
             note=f"values in {unit}" if sunit != unit else ""))
+    stats = monte_carlo_statistics(result)
+    for gi, (group, by_output) in enumerate(stats.items()):
+        for name, st in by_output.items():
+            files.append(write_table_csv(out / f"statistics_{gi + 1}_{name}.csv",
+                                         _statistics_csv(st, u)))
+            tables.append(_statistics_table(group, st, u))
+        figs.append(_convergence_png(result, group, by_output,
+                                     out / f"statistics_{gi + 1}_convergence.png"))
+        files.append(figs[-1].path)
     data = {"campaign": camp.name, "vehicle": camp.vehicle.name, "store": str(result.store),
             "units": {"station": u.length} | {n: u.label(e.kind) for n, e in env.items()},
             "cases": [{"name": c.name, "analysis": c.analysis, "status": r.status,
@@ -64,10 +77,97 @@ def campaign_output(result: CampaignResult, out: Path) -> Output:
                       for c, r in result.entries()],
             "computed": list(result.computed), "reused": list(result.reused),
             "failed": list(result.failed), "pending": list(result.pending),
-            "envelopes": {k: [vars(row) for row in e.rows()] for k, e in env.items()}}
+            "envelopes": {k: [vars(row) for row in e.rows()] for k, e in env.items()},
+            "statistics": {g: {k: st.rows() for k, st in by.items()}
+                           for g, by in stats.items()}}
     summary = (f"vehicle {camp.vehicle.name}; {len(result.records)} cases",)
     return Output(f"campaign: {camp.name}", summary, tuple(tables), (), tuple(figs),
                   tuple(files), data)
+
+
+def _case_rows(result: CampaignResult) -> tuple[tuple, ...]:
+    """One row per case, but one per Monte-Carlo set (with its failures named)."""
+    rows: list[tuple] = []
+    done: set[str] = set()
+    for c, r in result.entries():
+        if not c.group:
+            rows.append((c.name, c.analysis, r.elapsed_s, _status(r)))
+        elif c.group not in done:
+            done.add(c.group)
+            members = [(k, rec) for k, rec in result.entries() if k.group == c.group]
+            bad = [k.name for k, rec in members if not rec.ok]
+            status = f"{len(members) - len(bad)} ok" + (
+                f", {len(bad)} not: " + ", ".join(bad[:5]) + (" ..." if len(bad) > 5 else "")
+                if bad else "")
+            rows.append((c.group, c.analysis, sum(rec.elapsed_s for _, rec in members),
+                         status))
+    return tuple(rows)
+
+
+def _statistics_csv(st: OutputStatistics, u) -> list[dict]:
+    tag = u.tag(st.kind)
+    rows = []
+    for row in st.rows():
+        rows.append({(f"station_{u.tag('length')}" if k == "station" else
+                      k if k in ("n", "max_case") else f"{k.replace(' ', '_')}_{tag}"): v
+                     for k, v in row.items()})
+    return rows
+
+
+def _statistics_table(group: str, st: OutputStatistics, u) -> Table:
+    div, sunit = figures.scale_of(u, st.kind, st.maximum, st.mean)
+    cols = [Column("x", u.length, ".2f"), Column("mean", sunit, ".4g"),
+            Column("std", sunit, ".3g"), Column("max", sunit, ".4g"), Column("max case")]
+    for lim in st.limits:
+        cols += [Column(f"{lim.level.label} normal", sunit, ".4g"),
+                 Column(f"{lim.level.label} order", sunit, ".4g")]
+    rows = []
+    for i, x in enumerate(st.stations):
+        row: list = [float(x), st.mean[i] / div, st.std[i] / div, st.maximum[i] / div,
+                     st.max_case[i]]
+        for lim in st.limits:
+            row += [lim.normal[i] / div,
+                    "-" if lim.order_bound is None else lim.order_bound[i] / div]
+        rows.append(tuple(row))
+    notes = [f"{lim.level.label}: k = {lim.factor:.4f} (one-sided normal tolerance factor, "
+             f"noncentral t, n = {st.n}); order bound: "
+             + (f"the {_ordinal(lim.rank)} largest case" if lim.rank is not None else
+                f"needs {lim.cases_needed} cases, {st.n} run") for lim in st.limits]
+    return Table(f"statistical loads: {st.output} over {group}", tuple(cols), tuple(rows),
+                 note="; ".join(notes))
+
+
+def _ordinal(n: int | None) -> str:
+    assert n is not None
+    suffix = "th" if 10 <= n % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
+    return f"{n}{suffix}"
+
+
+def _convergence_png(result: CampaignResult, group: str,
+                     by_output: dict[str, OutputStatistics], path: Path
+                     ) -> figures.SavedFigure:
+    """The normal tolerance limit of the first n cases, against n, for every output and
+    level, divided by the limit over all cases (at each output's governing station)."""
+    camp = result.campaign
+    records = dict(zip((c.name for c in camp.cases), result.records))
+    fig, ax = figures.new_figure(7, 4.2)
+    a = ax[0, 0]
+    for k, (name, st) in enumerate(by_output.items()):
+        vals = np.stack([np.asarray(records[c].output.output(name).values, float)
+                         for c in st.cases])
+        for j, lim in enumerate(st.limits):
+            n, limit = convergence(vals, lim.level)
+            final = limit[-1] if limit[-1] != 0 else 1.0
+            a.semilogx(n, limit / final, color=f"C{k}", ls=("-", "--", ":", "-.")[j % 4],
+                       label=f"{name.replace('_', ' ')}, {lim.level.label}")
+    a.axhline(1.0, color="0.5", lw=0.8)
+    a.set_xlabel("cases")
+    a.set_ylabel("normal tolerance limit / limit with all cases")
+    a.set_title(f"{camp.name}: {group}", fontsize=9)
+    figures.finish(a)
+    return figures.save(fig, path, (
+        f"Convergence of the tolerance limits of {group}: the limit computed from the "
+        "first n cases, divided by the limit from all of them, against n."))
 
 
 def _scalar(record, name: str) -> float | str:

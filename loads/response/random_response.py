@@ -57,6 +57,7 @@ in sqrt(mass) length), so ``G`` is in force^2 / mass per unit input PSD.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -121,7 +122,7 @@ def frequency_grid(omega_n: np.ndarray, zeta_n: np.ndarray,
     b = b[np.concatenate([[True], np.diff(b) > 1e-12 * top])]
     if b[-1] < top:
         b = np.append(b, top)
-    xg, wg = np.polynomial.legendre.leggauss(order)
+    xg, wg = _gauss_legendre(order)
     mid, half = 0.5 * (b[1:] + b[:-1]), 0.5 * np.diff(b)
     nodes = (mid[:, None] + half[:, None] * xg).ravel()
     weights = (half[:, None] * wg).ravel()
@@ -503,3 +504,13 @@ def lagged_covariance(omega_n: np.ndarray, zeta_n: np.ndarray, point_forces: np.
     c2 = ((A.T * (pw * nodes**2)) @ A.conj()).real
     return ModalCovariance("full", np.asarray(omega_n, float), np.asarray(zeta_n, float),
                            0.5 * (c0 + c0.T), 0.5 * (c2 + c2.T), nodes.size)
+
+
+@functools.cache
+def _gauss_legendre(order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights (read-only: shared between calls, which would
+    otherwise recompute them at every response)."""
+    x, w = np.polynomial.legendre.leggauss(order)
+    x.setflags(write=False)
+    w.setflags(write=False)
+    return x, w

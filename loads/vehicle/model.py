@@ -28,7 +28,7 @@ from loads.environment.flight_condition import FlightCondition
 from loads.environment.trajectory import Launch
 from loads.options import Options
 from loads.units import SI, UnitSystem
-from loads.vehicle.configuration import Configuration, configuration
+from loads.vehicle.configuration import CONFIGS, Configuration, configuration
 from loads.vehicle.control import ControlSystem
 
 O = TypeVar("O", bound=Options)
@@ -196,6 +196,9 @@ BURNS = ("radial", "end")
 LIQUID_MODELS = ("distributed", "lumped")
 RELEASES = ("simultaneous", "sequential")
 DAMPING_MODELS = ("dashpots", "modal")
+#: Configurations a vehicle keeps built (:meth:`Vehicle.configuration`): the report's
+#: flight times and a campaign's conditions are a few dozen at most.
+CONFIGURATIONS_KEPT = 64
 
 
 @dataclass(frozen=True)
@@ -561,6 +564,12 @@ class Vehicle:
     flight_times: tuple[float, ...] = (0.0,)
     settings: tuple[Options, ...] = ()
     source: Source | None = field(default=None, compare=False, repr=False)
+    # Configurations already built (see StickModel.memoized): a campaign's cases of one
+    # vehicle share their stick models and so the modes solved on them; never pickled.
+    _memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __getstate__(self) -> dict:
+        return self.__dict__ | {"_memo": {}}
 
     def __post_init__(self) -> None:
         # fields are named as the file names them, so that one message serves both
@@ -632,9 +641,15 @@ class Vehicle:
     def configuration(self, config: str = "flight", time: float = 0.0) -> Configuration:
         """The stick model and axial condition on the ``"launcher"`` (lift-off, gravity,
         launcher springs) or in ``"flight"`` at ``time`` s (free-free, follower thrust).
-        See :func:`loads.vehicle.configuration.configuration`."""
-
-        return configuration(self, config, time)
+        See :func:`loads.vehicle.configuration.configuration`; built once per ``config``
+        and ``time`` (the vehicle is immutable), so the modes solved on it are kept."""
+        key = (checks.choice("config", config, CONFIGS), checks.non_negative("time", time))
+        memo = self._memo
+        if key not in memo:
+            while len(memo) >= CONFIGURATIONS_KEPT:
+                memo.pop(next(k for k in memo if k != "digest"))
+            memo[key] = configuration(self, config, time)
+        return memo[key]
 
     @property
     def g(self) -> float:
@@ -671,13 +686,15 @@ class Vehicle:
     def as_dict(self) -> dict[str, Any]:
         """Every input as plain JSON-able values (the source files excluded)."""
         return {f.name: _plain(getattr(self, f.name)) for f in fields(self)
-                if f.name != "source"}
+                if f.name not in ("source", "_memo")}
 
     def digest(self) -> str:
         """SHA-256 of :meth:`as_dict`: equal for equal inputs, whatever file layout,
         comments or unit spelling they came from."""
-        blob = json.dumps(self.as_dict(), sort_keys=True, allow_nan=True)
-        return hashlib.sha256(blob.encode()).hexdigest()
+        if "digest" not in self._memo:  # every campaign record carries it
+            blob = json.dumps(self.as_dict(), sort_keys=True, allow_nan=True)
+            self._memo["digest"] = hashlib.sha256(blob.encode()).hexdigest()
+        return self._memo["digest"]
 
 
 def _items(name: str, value: Any, kind: type | tuple[type, ...]) -> tuple:

@@ -286,7 +286,7 @@ ANALYSIS = Table("analysis", False, (
 TABLES: tuple[Table, ...] = (VEHICLE, MASS, JOINT, TANK, MOTOR, FIN, STAGE, LAUNCHER,
                              LONGITUDINAL, CONTROL, FLIGHT_CONDITION, TRAJECTORY, ANALYSIS)
 #: Tables of a campaign declared in the vehicle file, read by :mod:`loads.campaign`.
-CAMPAIGN_TABLES = ("campaign", "case", "grid")
+CAMPAIGN_TABLES = ("campaign", "case", "grid", "monte_carlo", "regions", "statistics")
 
 #: Station CSV columns: name, quantity kind, description.
 CSV_COLUMNS: tuple[tuple[str, str | None, str], ...] = (
