@@ -27,7 +27,6 @@ fem.errors.InputError: release option n_mode = 6: unknown; did you mean 'n_modes
 from __future__ import annotations
 
 import difflib
-import functools
 import types
 import typing
 from collections.abc import Mapping
@@ -78,11 +77,15 @@ class Options:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-@functools.cache
 def _hints(cls: type) -> dict[str, Any]:
     """The resolved field types of an options class (resolving them costs milliseconds,
-    and a campaign builds its cases' options thousands of times)."""
-    return typing.get_type_hints(cls)
+    and a campaign builds its cases' options thousands of times: kept per class)."""
+    if cls not in _HINTS:
+        _HINTS[cls] = typing.get_type_hints(cls)
+    return _HINTS[cls]
+
+
+_HINTS: dict[type, dict[str, Any]] = {}
 
 
 def merged(options: O, overrides: Mapping[str, Any] | None = None) -> O:
@@ -368,10 +371,27 @@ class NastranOptions(Options):
                          "held)")
 
 
+@dataclass(frozen=True)
+class StatisticsOptions(Options):
+    """``statistics``: statistical loads of the Monte-Carlo sets of a campaign (its
+    ``[[monte_carlo]]`` tables): per station the mean, standard deviation, maximum and
+    governing case, and the tolerance limits at the campaign's ``[statistics]`` levels
+    (default P99.87/50 and P99/90), with their convergence. Cases are stored under
+    ``OUT/statistics/store``, so a rerun reads them back."""
+
+    analysis: typing.ClassVar[str] = "statistics"
+
+    campaign: str | None = option(None, "campaign TOML declaring [[monte_carlo]] sets "
+                                  "(default: the [campaign] of the vehicle file itself)")
+    workers: int = option(1, "local processes running the cases", check="count",
+                          main=True)
+
+
 #: Every analysis's options class, by analysis name.
 ANALYSIS_OPTIONS: dict[str, type[Options]] = {
     cls.analysis: cls for cls in (ModesOptions, GroundWindOptions, ReleaseOptions,
-                                  ThrustOptions, ShockOptions, FlightOptions, NastranOptions)
+                                  ThrustOptions, ShockOptions, FlightOptions, NastranOptions,
+                                  StatisticsOptions)
 }
 
 

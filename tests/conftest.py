@@ -13,6 +13,14 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 
 
+def without_campaign(text: str) -> str:
+    """A vehicle TOML's text without its own campaign (the ``[campaign]`` table and the
+    campaign tables after it, which end the default vehicle's file), so that a test can
+    append another."""
+    cut = text.find("\n[campaign]")
+    return text if cut < 0 else text[:cut + 1]
+
+
 def vehicle_copy(folder, edit=lambda text: text, csv_edit=lambda text: text, name="v.toml"):
     """Copy the default vehicle's TOML and station CSV into ``folder`` with ``edit`` and
     ``csv_edit`` applied to their texts; returns the TOML's path."""

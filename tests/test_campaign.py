@@ -26,7 +26,7 @@ from loads.campaign import (
     run_campaign,
 )
 from loads.vehicle import default_vehicle, load_vehicle
-from tests.conftest import vehicle_copy
+from tests.conftest import vehicle_copy, without_campaign
 
 VEHICLE = default_vehicle()
 
@@ -49,7 +49,7 @@ def test_serial_processes_and_dask_give_identical_results(tmp_path):
     serial = run_campaign(c, tmp_path / "a", progress=False)
     procs = run_campaign(c, tmp_path / "b", workers=2, progress=False)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
         on_dask = run_campaign(c, tmp_path / "c", scheduler=client, progress=False)
     assert serial.failed == () and len(serial.computed) == len(c.cases)
@@ -245,7 +245,8 @@ def test_shock_and_gust_cases_keep_their_physics(tmp_path):
 def test_campaign_declared_in_the_vehicle_file(tmp_path):
     """A [campaign] table in a vehicle TOML runs on that vehicle: here a copy of the
     default vehicle with its stage-1 launcher 4 times stiffer in rotation."""
-    vfile = vehicle_copy(tmp_path, lambda t: t.replace("rotational = 2.0e9", "rotational = 8.0e9")
+    vfile = vehicle_copy(tmp_path, lambda t: without_campaign(t).replace(
+                         "rotational = 2.0e9", "rotational = 8.0e9")
                          + '\n[campaign]\nname = "own vehicle"\n\n[[case]]\nname = "pad modes"\n'
                          'analysis = "modes"\nconfig = "launcher"\nn_modes = 6\n')
     c = load_campaign(vfile)

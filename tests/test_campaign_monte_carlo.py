@@ -244,7 +244,7 @@ def test_thousand_case_monte_carlo_same_statistics_on_every_back_end(tmp_path):
     serial = run_campaign(camp, tmp_path / "serial", progress=False)
     procs = run_campaign(camp, tmp_path / "procs", workers=2, progress=False)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
         dask = run_campaign(camp, tmp_path / "dask", scheduler=client, progress=False)
     for r in (serial, procs, dask):
@@ -282,3 +282,74 @@ def test_growing_a_monte_carlo_campaign_reuses_the_stored_cases(tmp_path):
     big = load_campaign(write(tmp_path, MC_TEXT.format(n=30)))
     again = run_campaign(big, tmp_path / "s", progress=False)
     assert len(again.reused) == 20 and len(again.computed) == 10
+
+
+def test_the_readme_monte_carlo_example_reads_and_runs(tmp_path):
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    start = readme.index("### Monte-Carlo campaigns")
+    block = readme[readme.index("```toml", start) + 7:readme.index("```", readme.index(
+        "```toml", start) + 7)]
+    camp = load_campaign(write(tmp_path, block.replace("cases = 1000", "cases = 2")))
+    (mc,) = camp.monte_carlo
+    assert mc.parameters == ("speed", "zeta", "exponent", "stiffness_scale.aft_skirt")
+    assert [r.name for r in camp.cases[0].regions] == ["aft_skirt"]
+    res = run_campaign(camp, tmp_path / "s", progress=False)
+    assert res.failed == ()
+    # each case flew its own vehicle: the aft skirt's stiffness factor differs per case
+    factors = [c.parameters["stiffness_scale.aft_skirt"] for c in camp.cases]
+    assert factors[0] != factors[1]
+    assert all(c.vehicle(VEHICLE).table.EI[-1] == VEHICLE.table.EI[-1] * f
+               for c, f in zip(camp.cases, factors))
+
+
+def test_statistics_command_writes_tables_and_the_convergence_plot(tmp_path, capsys):
+    from loads.cli import main
+    path = write(tmp_path, MC_TEXT.format(n=12))
+    assert main(["statistics", "--campaign", str(path), "--out", str(tmp_path / "o")]) == 0
+    text = capsys.readouterr().out
+    assert "statistical loads: ground_wind_resultant_moment over monte_carlo #1" in text
+    assert "order bound: needs 230 cases, 12 run" in text
+    folder = tmp_path / "o" / "statistics"
+    assert (folder / "statistics_1_convergence.png").is_file()
+    rows = (folder / "statistics_1_ground_wind_resultant_moment.csv").read_text().splitlines()
+    assert rows[0].startswith("station_m,n,mean_N_m,std_N_m,maximum_N_m,max_case,")
+    assert len(rows) == 1 + VEHICLE.table.n_bays + 1
+    # rerun: every case read back from the store, the same table
+    assert main(["statistics", "--campaign", str(path), "--out", str(tmp_path / "o")]) == 0
+    assert capsys.readouterr().out == text.replace("12 computed now, 0 read", "0 computed "
+                                                   "now, 12 read")
+
+
+def test_statistics_applies_only_with_a_monte_carlo_campaign():
+    from loads.options import StatisticsOptions
+    from loads.report.sections import ANALYSES as SECTIONS
+    from loads.vehicle import default_vehicle_path
+    a = SECTIONS["statistics"]
+    assert a.applies(VEHICLE, StatisticsOptions()) is None       # the file declares one
+    own = load_campaign(default_vehicle_path(), VEHICLE)
+    assert len(own.cases) == 300 and len(own.groups()) == 1
+    from dataclasses import replace
+    assert "not read from a file" in a.applies(replace(VEHICLE, source=None),
+                                               StatisticsOptions())
+
+
+def test_support_travel_sets_the_release_time_of_a_sequential_release():
+    from loads.analyses.release import liftoff_acceleration, release_schedule
+    from loads.vehicle.examples import example_vehicle
+    v = example_vehicle("nike_tomahawk")
+    shoe = v.launcher.supports[0]
+    moved = variant(v, {f"travel.{shoe.name}": 2.0 * shoe.travel})
+    cfg = v.configuration("launcher")
+    a = liftoff_acceleration(v.phase(0.0).thrust, cfg.mass, v.g)
+
+    def when(launcher):
+        return next(ev.time for ev in release_schedule(launcher, a) if shoe.name in ev.names)
+
+    t0, t1 = when(v.launcher), when(moved.launcher)
+    # t = sqrt(2 d / a): twice the travel, sqrt(2) times later
+    assert t1 == pytest.approx(math.sqrt(2.0) * t0, rel=1e-12)
+    with pytest.raises(InputError, match="names no launcher support"):
+        Campaign("t", (make_case("c", "release", **{"travel.aft shoe": 1.0}),), v)
+    with pytest.raises(InputError, match="no \\[launcher\\]"):
+        from dataclasses import replace
+        variant(replace(v, launcher=None), {f"travel.{shoe.name}": 1.0})

@@ -40,11 +40,13 @@ UNITS = {"nike_tomahawk": "US-ft", "single_stage_liquid": "SI", "three_stage": "
 
 NO_LONGITUDINAL = "the vehicle has no [longitudinal] table (wall material, damping, rise time)"
 #: Sections each example cannot run, with the one line the report gives.
+NO_MONTE_CARLO = ("the vehicle file declares no [[monte_carlo]] set (give --campaign, or "
+                  "add a [campaign] with [[monte_carlo]] tables to the file)")
 NOT_APPLICABLE = {
     "nike_tomahawk": {"thrust": NO_LONGITUDINAL},   # a rail holds nothing axially
-    "single_stage_liquid": {},
-    "three_stage": {},
-    "tactical": {"thrust": NO_LONGITUDINAL},
+    "single_stage_liquid": {"statistics": NO_MONTE_CARLO},
+    "three_stage": {"statistics": NO_MONTE_CARLO},
+    "tactical": {"thrust": NO_LONGITUDINAL, "statistics": NO_MONTE_CARLO},
 }
 #: Which flight model the in-flight section builds: fixed nozzles and no [control] fly
 #: open loop (fin-stabilized), a gimballed nozzle with [control] closed loop.

@@ -16,7 +16,7 @@ from loads.cli import main
 from loads.options import ModesOptions, merged
 from loads.vehicle import Tank, default_vehicle, load_vehicle
 from loads.vehicle.summary import body_properties, stage_properties
-from tests.conftest import vehicle_copy
+from tests.conftest import vehicle_copy, without_campaign
 
 LEGACY = Path(__file__).parent / "data" / "legacy" / "vehicle_before_format_key.toml"
 
@@ -258,10 +258,11 @@ def test_check_prints_the_summary(capsys):
 
 def test_check_validates_a_campaign_in_the_vehicle_file(tmp_path, capsys):
     good = '\n[campaign]\nname = "c"\n[[case]]\nanalysis = "modes"\nn_modes = 3\n'
-    path = vehicle_copy(tmp_path, lambda t: t + good)
+    path = vehicle_copy(tmp_path, lambda t: without_campaign(t) + good)
     assert main(["check", "--vehicle", str(path)]) == 0
     assert "campaign 'c' in the file: 1 cases" in capsys.readouterr().out
-    path = vehicle_copy(tmp_path, lambda t: t + good.replace("n_modes", "n_mode"))
+    path = vehicle_copy(tmp_path, lambda t: without_campaign(t)
+                        + good.replace("n_modes", "n_mode"))
     assert main(["check", "--vehicle", str(path)]) == 2
     assert "modes option n_mode = 3: unknown; did you mean 'n_modes'?" in \
         capsys.readouterr().err

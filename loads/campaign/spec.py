@@ -43,6 +43,7 @@ from loads.campaign.cases import ANALYSES, OPTIONS
 from loads.campaign.dispersions import MonteCarlo, monte_carlo_from
 from loads.campaign.statistics import StatisticsSpec, statistics_from
 from loads.campaign.variants import (
+    REGIONAL,
     VEHICLE_PARAMETERS,
     Region,
     check_parameter,
@@ -124,9 +125,10 @@ class Campaign:
         used = []
         for k, v in c.params:
             if is_vehicle_parameter(k):
-                check_parameter(k, v, self.regions, f"case '{c.name}'")
-                region = k.partition(".")[2]
-                used += [r for r in self.regions if r.name == region]
+                check_parameter(k, v, self.regions, f"case '{c.name}'", self.vehicle)
+                base, _, region = k.partition(".")
+                if base in REGIONAL:
+                    used += [r for r in self.regions if r.name == region]
             elif k not in known:
                 raise InputError(f"case '{c.name}' {c.analysis} option {k}", v, "unknown"
                                  + did_you_mean(k, known + VEHICLE_PARAMETERS))

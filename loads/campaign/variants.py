@@ -9,7 +9,9 @@ these:
 * ``mass_scale`` / ``mass_scale.<region>``: factor on the structural mass of those bays
   (rhoA and rhoI; point masses, liquids and motors keep theirs);
 * ``joint_scale``: factor on the stiffness of every joint;
-* ``rise_time``: the thrust rise time of the longitudinal analog (``[longitudinal]``).
+* ``rise_time``: the thrust rise time of the longitudinal analog (``[longitudinal]``);
+* ``travel.<support>``: the travel (length) after which that launcher support lets go
+  in a sequential release, which sets when it releases (``t = sqrt(2 d / a)``).
 
 Regions are named station ranges of the campaign file (``[regions]``, ``name = [x_fwd,
 x_aft]`` in the vehicle's length unit). A variant is a new, fully validated
@@ -31,8 +33,10 @@ from loads.options import did_you_mean
 from loads.vehicle import Vehicle
 
 #: The vehicle parameters (a ``.<region>`` suffix allowed on the two ``*_scale`` of bays).
-VEHICLE_PARAMETERS = ("stiffness_scale", "mass_scale", "joint_scale", "rise_time")
+VEHICLE_PARAMETERS = ("stiffness_scale", "mass_scale", "joint_scale", "rise_time",
+                      "travel")
 REGIONAL = ("stiffness_scale", "mass_scale")
+PER_SUPPORT = ("travel",)
 
 
 @dataclass(frozen=True)
@@ -74,16 +78,29 @@ def regions_from(table: Any, where: str = "[regions]") -> tuple[Region, ...]:
 
 
 def is_vehicle_parameter(name: str) -> bool:
-    base, _, region = name.partition(".")
-    return base in VEHICLE_PARAMETERS and (not region or base in REGIONAL)
+    base, _, suffix = name.partition(".")
+    if base in PER_SUPPORT:
+        return bool(suffix)
+    return base in VEHICLE_PARAMETERS and (not suffix or base in REGIONAL)
 
 
-def check_parameter(name: str, value: Any, regions: tuple[Region, ...], where: str) -> float:
-    """A vehicle parameter's value, checked (a region named must exist)."""
-    base, _, region = name.partition(".")
-    if region and region not in {r.name for r in regions}:
+def check_parameter(name: str, value: Any, regions: tuple[Region, ...], where: str,
+                    vehicle: Vehicle | None = None) -> float:
+    """A vehicle parameter's value, checked (a region or support named must exist on
+    ``vehicle`` when given)."""
+    base, _, suffix = name.partition(".")
+    if base in PER_SUPPORT:
+        names = [s.name for s in vehicle.launcher.supports] if (
+            vehicle is not None and vehicle.launcher is not None) else None
+        if vehicle is not None and not names:
+            raise InputError(f"{where} {name}", value, "the vehicle has no [launcher]")
+        if names is not None and suffix not in names:
+            raise InputError(f"{where} {name}", value, "names no launcher support of the "
+                             "vehicle" + did_you_mean(suffix, names))
+        return checks.non_negative(f"{where} {name}", value)
+    if suffix and suffix not in {r.name for r in regions}:
         raise InputError(f"{where} {name}", value, "names no region of the campaign's "
-                         "[regions]" + did_you_mean(region, [r.name for r in regions]))
+                         "[regions]" + did_you_mean(suffix, [r.name for r in regions]))
     return checks.positive(f"{where} {name}", value)
 
 
@@ -100,13 +117,19 @@ def variant(vehicle: Vehicle, params: Mapping[str, Any], regions: tuple[Region, 
     stiff, mass = np.ones(n), np.ones(n)
     out = vehicle
     for name, value in sorted(own.items()):
-        f = check_parameter(name, value, regions, where)
+        f = check_parameter(name, value, regions, where, vehicle)
         base, _, region = name.partition(".")
-        bays = by_name[region].bays(vehicle) if region else np.ones(n, bool)
+        if base in REGIONAL:
+            bays = by_name[region].bays(vehicle) if region else np.ones(n, bool)
         if base == "stiffness_scale":
             stiff[bays] *= f
         elif base == "mass_scale":
             mass[bays] *= f
+        elif base == "travel":
+            assert out.launcher is not None  # check_parameter
+            sups = tuple(replace(sp, travel=f) if sp.name == region else sp
+                         for sp in out.launcher.supports)
+            out = replace(out, launcher=replace(out.launcher, supports=sups))
         elif base == "joint_scale":
             out = replace(out, joints=tuple(replace(j, stiffness=j.stiffness * f)
                                             for j in out.joints))

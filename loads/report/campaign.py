@@ -59,7 +59,7 @@ def campaign_output(result: CampaignResult, out: Path) -> Output:
              Column("min", sunit, ".4g"), Column("case")),
             tuple((row.station, _zero(row.maximum, tiny) / div, row.max_case,
                    _zero(row.minimum, tiny) / div, row.min_case) for row in e.rows()),
-            note=f"values in {unit}" if sunit != unit else ""))
+            note=f"the CSV holds the values in {unit}" if sunit != unit else ""))
     stats = monte_carlo_statistics(result)
     for gi, (group, by_output) in enumerate(stats.items()):
         for name, st in by_output.items():
@@ -131,16 +131,30 @@ def _statistics_table(group: str, st: OutputStatistics, u) -> Table:
         rows.append(tuple(row))
     notes = [f"{lim.level.label}: k = {lim.factor:.4f} (one-sided normal tolerance factor, "
              f"noncentral t, n = {st.n}); order bound: "
-             + (f"the {_ordinal(lim.rank)} largest case" if lim.rank is not None else
+             + (_largest(lim.rank) if lim.rank is not None else
                 f"needs {lim.cases_needed} cases, {st.n} run") for lim in st.limits]
+    for lim in st.limits:
+        if lim.order_bound is None:
+            continue
+        # round-off of a zero load (a free end) is no evidence either way
+        above = np.flatnonzero(lim.order_bound > lim.normal + 1e-9 * np.abs(st.maximum).max())
+        if above.size:
+            notes.append(f"at {above.size} of {st.stations.size} stations the "
+                         f"distribution-free {lim.level.label} bound exceeds the normal "
+                         "limit: the loads there are not normal (skewed to high values), "
+                         "so the normal limit is unconservative; use the order bound")
     return Table(f"statistical loads: {st.output} over {group}", tuple(cols), tuple(rows),
                  note="; ".join(notes))
 
 
-def _ordinal(n: int | None) -> str:
-    assert n is not None
-    suffix = "th" if 10 <= n % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
-    return f"{n}{suffix}"
+def _largest(rank: int | None) -> str:
+    """``"the largest case"``, ``"the 3rd largest case"``."""
+    assert rank is not None
+    if rank == 1:
+        return "the largest case"
+    suffix = "th" if 10 <= rank % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(rank % 10,
+                                                                                 "th")
+    return f"the {rank}{suffix} largest case"
 
 
 def _convergence_png(result: CampaignResult, group: str,

@@ -5,17 +5,20 @@ the standard sections built from them (:func:`standard_sections`)."""
 
 from __future__ import annotations
 
+import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
+from fem.errors import InputError, ModelError
 from loads.analyses.flight import flight_analysis
 from loads.analyses.ground_wind import GroundWindLoads, ground_wind_loads, resultant_vs_speed
 from loads.analyses.modes import modes_analysis
 from loads.analyses.release import launch_in_wind
 from loads.analyses.shock import shock_analysis
 from loads.analyses.thrust import release_study
+from loads.campaign import load_campaign, run_campaign
 from loads.options import (
     FlightOptions,
     GroundWindOptions,
@@ -24,8 +27,10 @@ from loads.options import (
     Options,
     ReleaseOptions,
     ShockOptions,
+    StatisticsOptions,
     ThrustOptions,
 )
+from loads.report.campaign import campaign_output
 from loads.report.flight import flight_output
 from loads.report.ground_wind import ground_wind_output
 from loads.report.modes import modes_output
@@ -114,6 +119,35 @@ def _run_flight(vehicle: Vehicle, options: FlightOptions, out: Path, done: Done)
     return r, flight_output(r, out)
 
 
+def _statistics_applies(vehicle: Vehicle, options: StatisticsOptions) -> str | None:
+    if options.campaign is not None:
+        return None
+    src = vehicle.source
+    if src is None:
+        return "the vehicle was not read from a file: give --campaign (a campaign TOML)"
+    if "monte_carlo" not in tomllib.loads(src.text):
+        return ("the vehicle file declares no [[monte_carlo]] set (give --campaign, or add "
+                "a [campaign] with [[monte_carlo]] tables to the file)")
+    return None
+
+
+def _run_statistics(vehicle: Vehicle, options: StatisticsOptions, out: Path, done: Done):
+    src = vehicle.source
+    path = Path(options.campaign) if options.campaign is not None else (
+        src.path if src is not None else None)
+    assert path is not None  # _statistics_applies
+    camp = load_campaign(path, vehicle)
+    if not camp.monte_carlo:
+        raise InputError("statistics campaign", str(path), "declares no [[monte_carlo]] set")
+    folder = Path(out) / "statistics"
+    result = run_campaign(camp, folder / "store", options.workers, progress=False)
+    if result.failed:  # statistics over the cases that ran would be biased: refuse them
+        first = next(r for r in result.records if r.status == "error")
+        raise ModelError(f"{len(result.failed)} of {len(camp.cases)} Monte-Carlo cases "
+                         f"failed, e.g. '{first.name}': {first.error}")
+    return result, campaign_output(result, folder)
+
+
 def _run_nastran(vehicle: Vehicle, options: NastranOptions, out: Path, done: Done):
     return None, nastran_output(vehicle, options, out)
 
@@ -130,6 +164,8 @@ ANALYSES: dict[str, Analysis] = {a.name: a for a in (
              _needs_launcher, _run_shock),
     Analysis("flight", "In-flight stability and discrete gust (seed secs. 2-4)",
              FlightOptions, _flight_applies, _run_flight),
+    Analysis("statistics", "Statistical loads (Monte-Carlo campaign)", StatisticsOptions,
+             _statistics_applies, _run_statistics),
     Analysis("nastran", "NASTRAN bulk-data deck", NastranOptions,
              lambda v, o: _needs_launcher(v) if o.config == "launcher" else None,
              _run_nastran),
@@ -148,7 +184,8 @@ class Section:
 
 #: The report's sections by default, in order ("modes" expands to the launcher and
 #: every flight time of the vehicle).
-REPORT_ANALYSES = ("modes", "ground-wind", "release", "thrust", "shock", "flight")
+REPORT_ANALYSES = ("modes", "ground-wind", "release", "thrust", "shock", "flight",
+                   "statistics")
 
 
 def standard_sections(vehicle: Vehicle, analyses: tuple[str, ...] = REPORT_ANALYSES,
