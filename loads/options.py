@@ -222,6 +222,9 @@ class GroundWindOptions(WindOptions):
     sigma_factor: float = option(3.0, "peak factor k of eq. 46 (3 sigma)", check="positive")
     sweep_points: int = option(48, "speeds of the resultant-vs-speed sweep, in equal steps "
                                "up to twice the wind speed", check="count0")
+    azimuth: float = option(0.0, "degrees from the wind direction to the body plane whose "
+                            "moment a campaign case reports beside the resultant (0: the "
+                            "along-wind plane)")
 
 
 @dataclass(frozen=True)

@@ -78,6 +78,25 @@ def test_resultant_is_seed_eq_46(setup):
     assert row.resultant == pytest.approx(res.resultant[e], rel=1e-14)
 
 
+def test_plane_moment_projects_the_eq_46_parts_and_never_exceeds_the_resultant(setup):
+    _, _, _, res = setup
+    along = np.abs(res.steady.moment) + res.drag_peak
+    assert np.array_equal(res.plane_moment(0.0), along)
+    # cos(pi/2) is 6e-17 in floating point, not 0: an absolute round-off of the drag part
+    assert np.allclose(res.plane_moment(90.0), res.lift_peak, rtol=1e-15,
+                       atol=1e-15 * along.max())
+    assert np.allclose(res.plane_moment(-30.0), res.plane_moment(30.0), rtol=1e-15)
+    # |D cos a| + |L sin a| <= hypot(D, L), with equality at tan a = L / D (per section)
+    az = np.linspace(0.0, 90.0, 181)
+    worst = np.max([res.plane_moment(a) for a in az], axis=0)
+    assert np.all(worst <= res.resultant * (1 + 1e-14))
+    e = (-1, 1)
+    best = np.degrees(np.arctan2(res.lift_peak[e], along[e]))
+    assert res.plane_moment(best)[e] == pytest.approx(res.resultant[e], rel=1e-14)
+    with pytest.raises(InputError, match="azimuth"):
+        res.plane_moment(float("nan"))
+
+
 def test_lift_scales_with_the_mean_square_coefficient(setup):
     v, cfg, modes, res = setup
     r2 = analyse(cfg, modes, v.launcher.base, v.launcher.height, SEED_WIND, SI,

@@ -159,6 +159,18 @@ class GroundWindLoads:
         """(n_elements, 2) ``k sigma`` of the oscillatory lift moment."""
         return self.lift_factor * self.lift.rms_moment
 
+    def plane_moment(self, azimuth: float) -> np.ndarray:
+        """(n_elements, 2) moment in a body plane ``azimuth`` degrees from the wind
+        direction: the along-wind part ``|M_DS| + k sigma_OD`` and the across-wind
+        part ``k sigma_OL`` projected on the plane, peaks coinciding as in eq. 46:
+        ``(|M_DS| + k sigma_OD) |cos az| + k sigma_OL |sin az|``. It is at most the
+        resultant (Cauchy-Schwarz), which it equals at ``tan az = lift / drag part``.
+        For a vehicle or launcher whose design differs by plane (fins, arms, an
+        umbilical side), and for wind roses dispersing the direction."""
+        a = np.radians(checks.finite("azimuth", azimuth))
+        along = self.steady_moment + self.drag_peak
+        return along * abs(np.cos(a)) + self.lift_peak * abs(np.sin(a))
+
     def table(self, stations: np.ndarray | None = None) -> list[StationMoments]:
         """Rows at node ``stations`` (default: the bay stations and the supports, aft
         first); the value is the section just forward of the node (the aft end of the

@@ -140,6 +140,11 @@ def ground_wind_case(vehicle: Vehicle, options: Options) -> CaseOutput:
                                  ("steady_drag", "ground_wind_steady_moment"),
                                  ("oscillatory_drag", "ground_wind_drag_peak_moment"),
                                  ("oscillatory_lift", "ground_wind_lift_peak_moment")))
+    # the body plane at the case's azimuth (a wind rose disperses the direction)
+    ends = [node_section(gw.element_x, float(s), "fwd") for s in x]
+    plane = gw.plane_moment(options.azimuth)
+    outs += (_station("ground_wind_plane_moment", "moment", x,
+                      np.array([plane[e, k] for e, k in ends])),)
     return CaseOutput(outs, (Scalar("base_resultant_moment", "moment",
                                     max(r.resultant for r in rows)),))
 
