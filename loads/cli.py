@@ -104,8 +104,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="Dask scheduler address, e.g. tcp://host:8786 (needs the "
                         "[distributed] extra)")
     c.add_argument("--worker-wait", type=float, default=60.0, metavar="S",
-                   help="on Dask, seconds the cluster may have no worker before the run "
-                   "stops naming the cases not done (default 60)")
+                   help="on Dask, seconds the cluster may have no worker (or the scheduler "
+                   "take to answer) before the run stops naming the cases not done "
+                   "(default 60)")
     c.add_argument("--retry-failed", action="store_true",
                    help="recompute cases whose stored result is an error")
     c.add_argument("--json", action="store_true",

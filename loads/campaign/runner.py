@@ -127,9 +127,10 @@ def run_campaign(campaign: Campaign, store: str | Path, workers: int = 1,
     retry_failed : recompute cases whose stored record is an error
     wait_s : how long (s) to wait, once this run's own cases are done, for the cases
         another run is computing; those still missing are reported as ``pending``
-    worker_wait_s : on Dask, how long (s) the cluster may have no worker before the run
-        stops (:class:`~loads.campaign.dask_backend.ClusterLost`, naming the cases not
-        done; the finished ones are stored)
+    worker_wait_s : on Dask, how long (s) the cluster may have no worker, and the
+        scheduler may take to answer the first connection, before the run stops
+        (:class:`~loads.campaign.dask_backend.ClusterLost`, naming the cases not done;
+        the finished ones are stored)
 
     The store is created and proven writable before any case runs (an
     :class:`~fem.errors.InputError` otherwise), and the temporary files of killed runs
