@@ -12,7 +12,7 @@ from beams.axial import axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
 from beams.loading import checked, load_vectors
 from beams.model import check_station
-from fem import static_solve, surviving_rigid_modes
+from fem import StaticOperator, static_operator, surviving_rigid_modes
 from fem.checks import finite
 
 if TYPE_CHECKING:
@@ -67,6 +67,30 @@ def _at(res: StaticResponse, values: np.ndarray, station: float, side: str) -> f
     return float(values[e, end])
 
 
+@dataclass(frozen=True)
+class _Operator:
+    """The load-independent part of a static solve (see :func:`solve_static`)."""
+
+    rigid: np.ndarray
+    k_element: np.ndarray
+    free: np.ndarray
+    operator: StaticOperator
+
+
+def _operator(model: StickModel, asm, a: float, thrust_station: float | None) -> _Operator:
+    rigid = surviving_rigid_modes(asm.rigid_body, asm.supports)
+    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
+    k_el = asm.k_element
+    if a != 0.0:
+        axial = axial_condition(model, asm, a, thrust_station, rigid.shape[1])
+        K = K + axial.stiffness
+        k_el = k_el + axial.k_element
+    free = asm.supports.free_dofs(asm.n_dof)
+    M = asm.mass
+    return _Operator(rigid, k_el, free,
+                     static_operator(K[free][:, free], M[free][:, free], rigid[free]))
+
+
 def solve_static(
     model: StickModel,
     forces=(),
@@ -103,19 +127,15 @@ def solve_static(
         extra.append(check_station(model, "thrust_station", thrust_station))
     asm = assemble_model(model, tuple(extra))
     mesh = asm.mesh
-    rigid = surviving_rigid_modes(asm.rigid_body, asm.supports)
-    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
-    k_el = asm.k_element
     a = finite("axial_acceleration", axial_acceleration)
-    if a != 0.0:
-        axial = axial_condition(model, asm, a, thrust_station, rigid.shape[1])
-        K = K + axial.stiffness
-        k_el = k_el + axial.k_element
+    # the operator depends on the model, mesh and axial condition only: factorized once
+    # for all the loads a campaign's cases put on one configuration
+    key = ("static", a, thrust_station, mesh.x.tobytes())
+    op = model.memoized(key, lambda: _operator(model, asm, a, thrust_station))
+    rigid, k_el, free = op.rigid, op.k_element, op.free
 
     F, f_el = load_vectors(asm, loads)
-    free = asm.supports.free_dofs(asm.n_dof)
-    M = asm.mass
-    sol = static_solve(K[free][:, free], F[free], M[free][:, free], rigid[free])
+    sol = op.operator.solve(F[free])
     X = np.zeros(asm.n_dof)
     X[free] = sol.displacement
     acc = rigid @ sol.rigid_acceleration if rigid.shape[1] else np.zeros(asm.n_dof)

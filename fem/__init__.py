@@ -11,7 +11,7 @@ from fem.dofs import DofMap
 from fem.eigen import EigenSolution, eigensolve
 from fem.errors import InputError, ModelError
 from fem.modal import effective_mass, participation
-from fem.static import StaticSolution, static_solve
+from fem.static import StaticOperator, StaticSolution, static_operator, static_solve
 from fem.supports import Supports, surviving_rigid_modes
 from fem.transient import (
     CoarseStepWarning,
@@ -38,12 +38,14 @@ __all__ = [
     "ElementTable",
     "InputError",
     "ModelError",
+    "StaticOperator",
     "StaticSolution",
     "Supports",
     "assemble",
     "effective_mass",
     "eigensolve",
     "participation",
+    "static_operator",
     "static_solve",
     "surviving_rigid_modes",
 ]

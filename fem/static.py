@@ -39,6 +39,57 @@ class StaticSolution:
     rigid_acceleration: np.ndarray
 
 
+@dataclass(frozen=True)
+class StaticOperator:
+    """``K`` (bordered by ``M R`` for inertia relief) factorized once, for any number of
+    load vectors: :meth:`solve`. See :func:`static_operator`."""
+
+    n_dof: int
+    n_rigid: int
+    lu: splinalg.SuperLU
+
+    def solve(self, load: np.ndarray) -> StaticSolution:
+        """The response to ``load`` (n_dof,) or (n_dof, n_cases)."""
+        F = np.asarray(load, dtype=float)
+        if F.shape[0] != self.n_dof:
+            raise InputError("load", F.shape, f"must have {self.n_dof} rows")
+        if not np.all(np.isfinite(F)):
+            raise InputError("load", "non-finite entries", "must be finite")
+        rhs = np.concatenate([F, np.zeros((self.n_rigid, *F.shape[1:]))])
+        sol = self.lu.solve(rhs)
+        # The multipliers are the rigid-body accelerations: K x + M R alpha = F.
+        return StaticSolution(displacement=sol[:self.n_dof],
+                              rigid_acceleration=sol[self.n_dof:])
+
+
+def static_operator(
+    stiffness: sparse.sparray,
+    mass: sparse.sparray | None = None,
+    rigid: np.ndarray | None = None,
+) -> StaticOperator:
+    """Factorize ``K`` (supported) or the inertia-relief system (``rigid`` given): the
+    arguments of :func:`static_solve` without the load."""
+    K = sparse.csc_array(stiffness, dtype=float)
+    n_dof = K.shape[0]
+    R = np.zeros((n_dof, 0)) if rigid is None else np.asarray(rigid, dtype=float)
+    r = R.shape[1]
+    if r and mass is None:
+        raise InputError("mass", None, "is needed for inertia relief of a free structure")
+    if r:
+        MR = sparse.csr_array(sparse.csr_array(mass) @ R)
+        B = sparse.block_array([[K, MR], [MR.T, None]], format="csc")
+    else:
+        B = K
+    try:
+        lu = splinalg.splu(B)
+    except RuntimeError as err:
+        raise ModelError(
+            "the stiffness is singular: the structure has an unsupported direction or a "
+            "mechanism (declare its rigid-body modes for inertia relief)"
+        ) from err
+    return StaticOperator(n_dof, r, lu)
+
+
 def static_solve(
     stiffness: sparse.sparray,
     load: np.ndarray,
@@ -58,30 +109,10 @@ def static_solve(
     rigid : ndarray, shape (n_dof, r), optional
         Rigid-body motions that survive the supports.
     """
-    K = sparse.csc_array(stiffness, dtype=float)
     F = np.asarray(load, dtype=float)
-    n_dof = K.shape[0]
-    if F.shape[0] != n_dof:
+    n_dof = sparse.csc_array(stiffness).shape[0]
+    if F.shape[0] != n_dof:  # before factorizing: a wrong load is an input error
         raise InputError("load", F.shape, f"must have {n_dof} rows")
     if not np.all(np.isfinite(F)):
         raise InputError("load", "non-finite entries", "must be finite")
-    R = np.zeros((n_dof, 0)) if rigid is None else np.asarray(rigid, dtype=float)
-    r = R.shape[1]
-    if r and mass is None:
-        raise InputError("mass", None, "is needed for inertia relief of a free structure")
-    if r:
-        MR = sparse.csr_array(sparse.csr_array(mass) @ R)
-        B = sparse.block_array([[K, MR], [MR.T, None]], format="csc")
-    else:
-        B = K
-    try:
-        lu = splinalg.splu(B)
-    except RuntimeError as err:
-        raise ModelError(
-            "the stiffness is singular: the structure has an unsupported direction or a "
-            "mechanism (declare its rigid-body modes for inertia relief)"
-        ) from err
-    rhs = np.concatenate([F, np.zeros((r, *F.shape[1:]))])
-    sol = lu.solve(rhs)
-    # The multipliers are the rigid-body accelerations: K x + M R alpha = F.
-    return StaticSolution(displacement=sol[:n_dof], rigid_acceleration=sol[n_dof:])
+    return static_operator(stiffness, mass, rigid).solve(F)

@@ -17,7 +17,6 @@ import numpy as np
 
 from beams.conventions import node_section
 from fem.errors import ModelError
-from loads.analyses.flight import flight_analysis
 from loads.analyses.ground_wind import ground_wind_loads
 from loads.analyses.modes import modes_analysis
 from loads.analyses.release import launch_in_wind
@@ -165,6 +164,10 @@ def shock_case(vehicle: Vehicle, options: Options) -> CaseOutput:
 def gust_case(vehicle: Vehicle, options: Options) -> CaseOutput:
     """Discrete gust through the closed loop in flight: peak total moment (mode
     acceleration) at the bay stations of the flying stack."""
+    # imported here: the flight model needs python-control, seconds to import in every
+    # worker of a campaign that has no gust case
+    from loads.analyses.flight import flight_analysis  # noqa: PLC0415
+
     assert isinstance(options, FlightOptions)
     res = flight_analysis(vehicle, options)
     g = res.gust
