@@ -10,6 +10,7 @@ import numpy as np
 from beams.attachments import Clamp, GroundSpring, Joint, LineMass, PointMass, SloshMass
 from beams.mesh import MERGE_TOL, station_key
 from fem.checks import finite, integer, number, positive, real_array
+from fem.compare import dataclass_eq
 from fem.errors import InputError
 
 if TYPE_CHECKING:
@@ -133,6 +134,21 @@ class StickModel:
 
     def __getstate__(self) -> dict:
         return self.__dict__ | {"_memo": {}}
+
+    # ==: by value, arrays included (the generated one raises on arrays)
+    __eq__ = dataclass_eq
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
+    def __repr__(self) -> str:
+        """A summary, not the arrays: span, bays, elements and attachments."""
+        x = self.stations
+        parts = [f"{len(self.masses)} masses", f"{len(self.slosh)} slosh",
+                 f"{len(self.springs)} springs", f"{len(self.joints)} joints",
+                 f"{len(self.clamps)} clamps", f"{len(self.line_masses)} line masses"]
+        label = f"{self.name!r}, " if self.name else ""
+        return (f"StickModel({label}x {x[0]:g} to {x[-1]:g}, {x.size - 1} bays x "
+                f"{self.elements_per_bay} elements; "
+                + ", ".join(p for p in parts if not p.startswith("0 ")) + ")")
 
     def memoized(self, key: tuple, compute):
         """``compute()``, computed once per ``key`` for this model (a few dozen kept, the

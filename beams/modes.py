@@ -13,6 +13,7 @@ from beams.axial import AxialState, axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
 from beams.model import check_station
 from fem import DofMap, effective_mass, eigensolve, surviving_rigid_modes
+from fem.compare import dataclass_eq
 from fem.errors import InputError, ModelError
 from fem.export import write_table_csv, write_vtu
 from fem.solve import spd_solver
@@ -95,6 +96,23 @@ class Modes:
 
     moment_convention = MOMENT_CONVENTION
     shear_convention = SHEAR_CONVENTION
+
+    # ==: by value, arrays included (the generated one raises on arrays)
+    __eq__ = dataclass_eq
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
+    def __repr__(self) -> str:
+        """A summary, not the arrays: counts, the mesh, the frequencies and kinds."""
+        shown = ", ".join(f"{f:.4g}" for f in self.frequency[:8])
+        more = f", ... ({self.n} in all)" if self.n > 8 else ""
+        kinds = {k: self.kind.count(k) for k in ("rigid", "slosh", "bending")}
+        axial = ("no axial load" if self.axial_acceleration == 0 else
+                 f"axial acceleration {self.axial_acceleration:.4g}"
+                 + (" (follower thrust)" if self.follower else ""))
+        return (f"Modes({self.n} modes: {kinds['rigid']} rigid, {kinds['slosh']} slosh, "
+                f"{kinds['bending']} bending; {self.x.size} nodes, {self.vectors.shape[0]} "
+                f"DOFs; {axial}; {self.normalization}-normalized; frequency (Hz) "
+                f"[{shown}{more}])")
 
     @property
     def n(self) -> int:

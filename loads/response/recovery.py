@@ -48,6 +48,7 @@ from beams.loading import LateralLoads, checked, load_vectors
 from beams.model import StickModel
 from beams.modes import Modes
 from fem import newmark, solve_modal, surviving_rigid_modes
+from fem.compare import dataclass_eq
 from fem.errors import InputError, ModelError
 from fem.transient import uniform_step
 
@@ -125,6 +126,15 @@ class ModalSystem:
     assembled: Assembled
     axial_acceleration: float = 0.0
     thrust_station: float | None = None
+
+    # ==: by value, arrays included (the generated one raises on arrays)
+    __eq__ = dataclass_eq
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
+    def __repr__(self) -> str:
+        return (f"ModalSystem({self.modes.n} modes ({self.modes.n_rigid} rigid), "
+                f"{len(self.patterns)} load patterns, {self.modes.x.size} nodes; "
+                f"axial acceleration {self.axial_acceleration:g})")
 
     @property
     def elastic(self) -> slice:

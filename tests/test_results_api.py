@@ -1,0 +1,55 @@
+"""Results to script against (issue 16, item 7): short reprs and equality by value."""
+
+import pickle
+from dataclasses import replace
+
+import pytest
+
+from loads.response.recovery import modal_system
+from loads.vehicle import default_vehicle
+
+VEHICLE = default_vehicle()
+
+
+@pytest.fixture(scope="module")
+def flight():
+    cfg = VEHICLE.configuration("flight", 60.0)
+    return cfg, cfg.modes(8)
+
+
+def copy(obj):
+    return pickle.loads(pickle.dumps(obj))
+
+
+def test_reprs_are_summaries_not_arrays(flight):
+    cfg, modes = flight
+    text = repr(modes)
+    # a line a user can read (was 40-51 kB of arrays): counts, mesh, axial state, Hz
+    assert len(text) < 400 and "array" not in text
+    assert "8 modes: 2 rigid, 4 slosh, 2 bending" in text
+    assert f"{modes.x.size} nodes" in text and "follower thrust" in text
+    assert f"{modes.frequency[-1]:.4g}" in text
+    m = repr(cfg.model)
+    assert len(m) < 300 and "array" not in m and "12 bays" in m and "4 slosh" in m
+    system = modal_system(cfg.model.free(), 6, [])
+    assert repr(system).startswith("ModalSystem(6 modes (2 rigid), 0 load patterns")
+
+
+def test_equality_is_by_value_and_never_raises(flight):
+    cfg, modes = flight
+    twin = copy(modes)
+    assert twin is not modes and twin == modes          # arrays compared by value
+    assert modes != modes.normalized("tip")             # other shapes
+    assert (modes == "modes") is False                  # another type: not equal
+    model = cfg.model
+    assert copy(model) == model
+    assert replace(model, EI=model.EI * 1.01) != model
+    with pytest.raises(TypeError, match="unhashable"):
+        hash(modes)
+
+
+def test_the_packages_declare_their_annotations():
+    # PEP 561: without py.typed, mypy treats an installed package as untyped
+    from importlib import resources
+    for pkg in ("fem", "beams", "spring_mass", "loads"):
+        assert resources.files(pkg).joinpath("py.typed").is_file()
