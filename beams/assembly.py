@@ -11,6 +11,7 @@ from scipy import sparse
 from beams import element
 from beams.mesh import Mesh, build_mesh, station_key
 from fem import ElementTable, Supports, assemble
+from fem.compare import read_only
 
 if TYPE_CHECKING:
     from beams.model import StickModel
@@ -51,6 +52,9 @@ class Assembled:
     node_mass: np.ndarray
     slosh_dofs: np.ndarray
     slosh_nodes: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # shared (memoized per model): nobody may edit it
 
     @property
     def n_dof(self) -> int:

@@ -40,6 +40,7 @@ from scipy import sparse
 from beams import element
 from beams.assembly import Assembled
 from fem import ElementTable, assemble
+from fem.compare import read_only
 from fem.errors import InputError, ModelError
 
 if TYPE_CHECKING:
@@ -69,6 +70,9 @@ class AxialState:
     compression: np.ndarray
     stiffness: sparse.csr_array
     k_element: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # shared (memoized per model): nobody may edit it
 
 
 def axial_state(

@@ -13,7 +13,7 @@ from beams.axial import AxialState, axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
 from beams.model import check_station
 from fem import DofMap, effective_mass, eigensolve, surviving_rigid_modes
-from fem.compare import dataclass_eq
+from fem.compare import dataclass_eq, read_only
 from fem.errors import InputError, ModelError
 from fem.export import write_table_csv, write_vtu
 from fem.solve import spd_solver
@@ -93,6 +93,9 @@ class Modes:
     residual: np.ndarray
     sturm_count: int | None
     normalization: str = "mass"
+
+    def __post_init__(self) -> None:
+        read_only(self)  # modes are shared (memoized per model): nobody may edit them
 
     moment_convention = MOMENT_CONVENTION
     shear_convention = SHEAR_CONVENTION

@@ -38,6 +38,17 @@ def same(a: Any, b: Any) -> bool:
     return bool(a == b)
 
 
+def read_only(obj: Any) -> None:
+    """Make every numpy array held by the dataclass ``obj`` read-only (in place; its
+    fields, and the arrays of its tuple fields). Results that solvers share between
+    callers (see :meth:`beams.StickModel.memoized`) must not be changed by one of them."""
+    for f in fields(obj):
+        v = getattr(obj, f.name)
+        for a in (v if isinstance(v, tuple) else (v,)):
+            if isinstance(a, np.ndarray):
+                a.setflags(write=False)
+
+
 def dataclass_eq(self: Any, other: Any) -> bool:
     """``__eq__`` for a dataclass of arrays: :func:`same`, or NotImplemented for another
     type (so that ``==`` with an unrelated object is False, not an error)."""
