@@ -53,3 +53,16 @@ def test_the_packages_declare_their_annotations():
     from importlib import resources
     for pkg in ("fem", "beams", "spring_mass", "loads"):
         assert resources.files(pkg).joinpath("py.typed").is_file()
+
+
+def test_shared_solutions_cannot_be_edited(flight):
+    """Modes are memoized per model (a campaign's cases share them): an edit would
+    corrupt every later use, so their arrays are read-only."""
+    cfg, modes = flight
+    assert cfg.modes(8) is modes
+    with pytest.raises(ValueError, match="read-only"):
+        modes.deflection[0, 0] = 1.0
+    from beams.assembly import assemble_model
+    asm = assemble_model(cfg.model)
+    with pytest.raises(ValueError, match="read-only"):
+        asm.node_mass[0] += 1.0
