@@ -154,11 +154,15 @@ class StickModel:
         """``compute()``, computed once per ``key`` for this model (a few dozen kept, the
         oldest dropped first). The results are shared: nothing may modify them."""
         memo = self._memo
-        if key not in memo:
-            while len(memo) >= MEMO_SIZE:
-                memo.pop(next(iter(memo)))
-            memo[key] = compute()
-        return memo[key]
+        found = memo.get(key, _NONE)
+        if found is _NONE:
+            found = compute()
+            # list(): a snapshot, so another thread's insert cannot break the loop (a Dask
+            # worker's threads share one vehicle); pop(k, None): nor its eviction
+            for old in list(memo)[:max(0, len(memo) + 1 - MEMO_SIZE)]:
+                memo.pop(old, None)
+            memo[key] = found
+        return found
 
     # --- construction ------------------------------------------------------------
 
@@ -265,6 +269,9 @@ class StickModel:
         """Lowest ``n`` modes (rigid-body modes first). See :func:`beams.modes.solve_modes`."""
         from beams.modes import solve_modes  # noqa: PLC0415 - it imports this module
 
+        # checked before the memo (6.0 == 6 as a key), as solve_modes checks it
+        if not isinstance(n, (int, np.integer)) or n < 1:
+            raise InputError("n", n, "must be an integer >= 1")
         key = ("modes", n, axial_acceleration, thrust_station, station_key(stations))
         return self.memoized(key, lambda: solve_modes(self, n, axial_acceleration,
                                                       thrust_station, stations))
@@ -283,6 +290,8 @@ class StickModel:
         return solve_static(self, forces, moments, distributed, axial_acceleration,
                             thrust_station, stations)
 
+
+_NONE = object()  # a memo miss (None may be a result)
 
 #: Solutions kept per model (:meth:`StickModel.memoized`): a campaign case asks for a
 #: handful (modes on one or two meshes, their matrices); the bound caps the memory of a

@@ -337,7 +337,7 @@ def test_support_travel_sets_the_release_time_of_a_sequential_release():
     from loads.analyses.release import liftoff_acceleration, release_schedule
     from loads.vehicle.examples import example_vehicle
     v = example_vehicle("nike_tomahawk")
-    shoe = v.launcher.supports[0]
+    shoe = v.launcher.supports[-1]   # the aft shoe, the last to leave the rail
     moved = variant(v, {f"travel.{shoe.name}": 2.0 * shoe.travel})
     cfg = v.configuration("launcher")
     a = liftoff_acceleration(v.phase(0.0).thrust, cfg.mass, v.g)
@@ -353,3 +353,56 @@ def test_support_travel_sets_the_release_time_of_a_sequential_release():
     with pytest.raises(InputError, match="no \\[launcher\\]"):
         from dataclasses import replace
         variant(replace(v, launcher=None), {f"travel.{shoe.name}": 1.0})
+
+
+def test_normal_loads_are_not_flagged_and_skewed_ones_are():
+    """The normality flag tests the order statistic against its Beta law under the
+    fitted normal (1 % significance per station): 13 stations of 1,000 exactly normal
+    cases flag at most a few stations in a few seeds; lognormal loads flag all."""
+    from loads.campaign.statistics import output_statistics
+    names = tuple(str(i) for i in range(1000))
+    flagged = 0
+    for seed in range(10):
+        v = np.random.default_rng(seed).normal(10.0, 2.0, (1000, 13))
+        st = output_statistics("m", "moment", np.arange(13.0), v, names)
+        flagged += sum(int(lim.not_normal.sum()) for lim in st.limits)
+    # 10 seeds x 13 stations x 2 levels x 1 % = 2.6 expected (correlated levels): < 10
+    assert flagged < 10
+    v = np.random.default_rng(0).lognormal(0.0, 0.6, (1000, 13))
+    st = output_statistics("m", "moment", np.arange(13.0), v, names)
+    assert all(lim.not_normal.all() for lim in st.limits)
+
+
+def test_vehicle_parameters_that_cannot_apply_fail_when_the_file_is_read(tmp_path):
+    from loads.vehicle.examples import example_path
+    mc = ("[[monte_carlo]]\nanalysis = \"modes\"\ncases = 3\nseed = 1\n"
+          "{key} = {{ distribution = \"normal\", mean = 1.0, std = 0.01 }}\n")
+    with pytest.raises(InputError, match="holds no bay midpoint"):
+        load_campaign(write(tmp_path, "[regions]\nsliver = [0.1, 0.2]\n"
+                            + mc.format(key="\"stiffness_scale.sliver\"")))
+    with pytest.raises(InputError, match="only on a sequential launcher"):
+        load_campaign(write(tmp_path, mc.format(key="\"travel.support\"").replace(
+            "mean = 1.0", "mean = 0.5")))
+    from loads.vehicle import load_vehicle
+    v = load_vehicle(example_path("nike_tomahawk"))
+    with pytest.raises(InputError, match="no \\[longitudinal\\] table"):
+        load_campaign(write(tmp_path, mc.format(key="rise_time")), v)
+    with pytest.raises(InputError, match="unquoted dotted key"):
+        load_campaign(write(tmp_path, mc.format(key="stiffness_scale.aft")))
+
+
+def test_two_unnamed_sets_get_distinct_names(tmp_path):
+    one = ("[[monte_carlo]]\nanalysis = \"modes\"\ncases = 2\nseed = {s}\n"
+           "time = {{ distribution = \"uniform\", low = 0.0, high = 10.0 }}\n")
+    camp = load_campaign(write(tmp_path, one.format(s=1) + one.format(s=2)))
+    assert [c.name for c in camp.cases] == ["modes MC1 1", "modes MC1 2", "modes MC2 1",
+                                            "modes MC2 2"]
+    assert len(camp.groups()) == 2
+
+
+def test_a_rail_releases_its_forward_shoe_first():
+    from loads.vehicle.examples import example_vehicle
+    v = example_vehicle("nike_tomahawk")
+    fwd, aft = v.launcher.supports[0], v.launcher.supports[-1]
+    with pytest.raises(InputError, match="would let go before"):
+        variant(v, {f"travel.{aft.name}": 0.5 * fwd.travel})

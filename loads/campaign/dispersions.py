@@ -235,12 +235,15 @@ class MonteCarlo:
         return [fixed | {p: float(v) for p, v in zip(self.parameters, row)}
                 for row in self.samples()]
 
-    def case_name(self, index: int, params: Mapping[str, Any]) -> str:
+    def case_name(self, index: int, params: Mapping[str, Any], set_number: int | None = None
+                  ) -> str:
         """The name of case ``index`` (1-based): ``name`` formatted with ``index`` and
-        the parameters, default ``"<analysis> MC <index>"`` zero-padded."""
+        the parameters, default ``"<analysis> MC <index>"`` zero-padded (``"<analysis>
+        MC<set_number> <index>"`` when the campaign has several sets)."""
         width = len(str(self.cases))
         if not self.name:
-            return f"{self.analysis} MC {index:0{width}d}"
+            tag = "MC" if set_number is None else f"MC{set_number}"
+            return f"{self.analysis} {tag} {index:0{width}d}"
         try:
             return self.name.format(index=index, **params)
         except KeyError as err:
@@ -267,6 +270,10 @@ def monte_carlo_from(table: Mapping[str, Any], where: str) -> MonteCarlo:
         if isinstance(v, Mapping):
             spec = dict(v)
             if "distribution" not in spec:
+                if spec and all(isinstance(x, Mapping) for x in spec.values()):
+                    inner = next(iter(spec))
+                    raise InputError(f"{where} {k}", spec, f"looks like an unquoted dotted "
+                                     f"key: write \"{k}.{inner}\" = {{ distribution = ... }}")
                 raise InputError(f"{where} {k}", spec, "a dispersed parameter needs a "
                                  "distribution: " + ", ".join(DISTRIBUTIONS))
             unknown = set(spec) - {"distribution", "mean", "std", "low", "high"}

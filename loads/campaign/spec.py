@@ -132,6 +132,8 @@ class Campaign:
             elif k not in known:
                 raise InputError(f"case '{c.name}' {c.analysis} option {k}", v, "unknown"
                                  + did_you_mean(k, known + VEHICLE_PARAMETERS))
+        for r in set(used):
+            r.bays(self.vehicle)  # a region must hold a bay of this vehicle
         c.options(self.vehicle)
         return replace(c, regions=tuple(sorted(set(used), key=lambda r: r.name)))
 
@@ -177,11 +179,13 @@ def group_label(mc: MonteCarlo, index: int) -> str:
     return f"monte_carlo #{index + 1} ({mc.analysis}, {mc.cases} cases)"
 
 
-def monte_carlo_cases(mc: MonteCarlo, group: str) -> list[Case]:
-    """The cases of a Monte-Carlo set, named and grouped."""
+def monte_carlo_cases(mc: MonteCarlo, group: str, set_number: int | None = None
+                      ) -> list[Case]:
+    """The cases of a Monte-Carlo set, named (``set_number``: its number among several
+    sets, in the default names) and grouped."""
     out = []
     for i, params in enumerate(mc.case_parameters()):
-        c = make_case(mc.case_name(i + 1, params), mc.analysis, **params)
+        c = make_case(mc.case_name(i + 1, params, set_number), mc.analysis, **params)
         out.append(replace(c, group=group))
     return out
 
@@ -238,10 +242,11 @@ def load_campaign(path: str | Path, vehicle: Vehicle | None = None) -> Campaign:
         cases.append(make_case(str(name), analysis, **c))
     regions = regions_from(doc.get("regions"), f"{path.name} [regions]")
     sets = []
-    for i, t in enumerate(doc.get("monte_carlo", [])):
+    tables = doc.get("monte_carlo", [])
+    for i, t in enumerate(tables):
         mc = monte_carlo_from(t, f"{path.name} [[monte_carlo]] #{i + 1}")
         sets.append(mc)
-        cases += monte_carlo_cases(mc, group_label(mc, i))
+        cases += monte_carlo_cases(mc, group_label(mc, i), i + 1 if len(tables) > 1 else None)
     if not cases:
         raise InputError(f"{path.name} [[case]]/[[grid]]/[[monte_carlo]]", None,
                          "declares no case")

@@ -168,7 +168,9 @@ class LimitAt:
     """Tolerance limits of one output along its stations at one level: ``normal``
     (mean + k s) per station, the factor ``k``, the distribution-free ``order_bound``
     per station (None when there are fewer than ``cases_needed`` cases) and its
-    ``rank`` (the r-th largest case)."""
+    ``rank`` (the r-th largest case); ``not_normal``: (n,) whether that order statistic
+    lies too high for the fitted normal (:func:`too_high_for_normal`): there the loads
+    are skewed and the normal limit is unconservative (None without an order bound)."""
 
     level: Level
     factor: float
@@ -176,6 +178,7 @@ class LimitAt:
     order_bound: np.ndarray | None
     rank: int | None
     cases_needed: int
+    not_normal: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -227,12 +230,37 @@ def output_statistics(output: str, kind: str, stations: np.ndarray, values: np.n
     for lv in levels:
         k = tolerance_factor(n, lv.probability, lv.confidence)
         r = order_statistic_rank(n, lv.probability, lv.confidence)
-        limits.append(LimitAt(lv, k, mean + k * std, None if r is None else ordered[n - r],
-                              r, cases_needed(lv.probability, lv.confidence)))
+        bound, flag = None, None
+        if r is not None:
+            bound = ordered[n - r]
+            flag = too_high_for_normal(bound, mean, std, n, r)
+        limits.append(LimitAt(lv, k, mean + k * std, bound, r,
+                              cases_needed(lv.probability, lv.confidence), flag))
     i_max = v.argmax(axis=0)
     return OutputStatistics(output, kind, np.asarray(stations, float), n, mean, std,
                             v.max(axis=0), tuple(cases[i] for i in i_max), tuple(limits),
                             tuple(cases), unit)
+
+
+#: Significance of the normality flag: a normal sample is flagged at a station 1 % of
+#: the time (so about one station in a hundred of exactly normal loads).
+NOT_NORMAL_ALPHA = 0.01
+
+
+def too_high_for_normal(value: np.ndarray, mean: np.ndarray, std: np.ndarray, n: int,
+                        rank: int) -> np.ndarray:
+    """Whether the ``rank``-th largest of ``n`` cases, ``value``, is improbably high for a
+    normal population of the sample ``mean`` and ``std``: under the fitted normal
+    ``u = Phi((value - mean) / std)`` of that order statistic is Beta(n - r + 1, r)
+    distributed, and it is flagged above the Beta's 1 - NOT_NORMAL_ALPHA quantile.
+    (Comparing the order bound with the normal limit instead would flag normal loads:
+    the largest of 1,000 normal cases lies near 3.2 sigma, above k = 3.01.) Stations
+    without scatter are never flagged."""
+    v, m, s = (np.asarray(a, float) for a in (value, mean, std))
+    live = s > 1e-12 * np.maximum(np.abs(m), np.abs(v)).max(initial=0.0)
+    z = np.where(live, (v - m) / np.where(live, s, 1.0), -np.inf)
+    u_max = stats.beta.isf(NOT_NORMAL_ALPHA, n - rank + 1, rank)
+    return live & (stats.norm.cdf(z) > u_max)
 
 
 def convergence(values: np.ndarray, level: Level, counts: np.ndarray | None = None

@@ -97,7 +97,15 @@ def check_parameter(name: str, value: Any, regions: tuple[Region, ...], where: s
         if names is not None and suffix not in names:
             raise InputError(f"{where} {name}", value, "names no launcher support of the "
                              "vehicle" + did_you_mean(suffix, names))
+        if vehicle is not None and vehicle.launcher is not None \
+                and vehicle.launcher.release != "sequential":
+            raise InputError(f"{where} {name}", value, "a support's travel sets its release "
+                             "only on a sequential launcher (this one releases "
+                             f"{vehicle.launcher.release}ly: the travel would change nothing)")
         return checks.non_negative(f"{where} {name}", value)
+    if base == "rise_time" and vehicle is not None and vehicle.longitudinal is None:
+        raise InputError(f"{where} {name}", value,
+                         f"the vehicle '{vehicle.name}' has no [longitudinal] table")
     if suffix and suffix not in {r.name for r in regions}:
         raise InputError(f"{where} {name}", value, "names no region of the campaign's "
                          "[regions]" + did_you_mean(suffix, [r.name for r in regions]))
@@ -129,6 +137,7 @@ def variant(vehicle: Vehicle, params: Mapping[str, Any], regions: tuple[Region, 
             assert out.launcher is not None  # check_parameter
             sups = tuple(replace(sp, travel=f) if sp.name == region else sp
                          for sp in out.launcher.supports)
+            _rail_order(sups, name, value, where)
             out = replace(out, launcher=replace(out.launcher, supports=sups))
         elif base == "joint_scale":
             out = replace(out, joints=tuple(replace(j, stiffness=j.stiffness * f)
@@ -143,3 +152,14 @@ def variant(vehicle: Vehicle, params: Mapping[str, Any], regions: tuple[Region, 
                                          EA=table.EA * stiff, rhoA=table.rhoA * mass,
                                          rhoI=table.rhoI * mass))
     return out
+
+
+def _rail_order(supports: tuple, name: str, value: Any, where: str) -> None:
+    """On a rail the forward shoe leaves first: travel must not decrease aft (the
+    supports are ordered nose first)."""
+    for fwd, aft in zip(supports, supports[1:]):
+        if aft.travel < fwd.travel:
+            raise InputError(f"{where} {name}", value, f"the support '{aft.name}' (x = "
+                             f"{aft.x:g}) would let go before '{fwd.name}' forward of it "
+                             f"(travel {aft.travel:g} < {fwd.travel:g}): a rail releases "
+                             "its forward shoe first")

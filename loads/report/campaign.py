@@ -9,7 +9,7 @@ import numpy as np
 from fem.export import write_table_csv, write_vtu
 from loads.campaign import CampaignResult, Envelope, envelopes
 from loads.campaign.envelopes import monte_carlo_statistics
-from loads.campaign.statistics import OutputStatistics, convergence
+from loads.campaign.statistics import NOT_NORMAL_ALPHA, OutputStatistics, convergence
 from loads.report import figures
 from loads.report.output import Column, Output, Table
 
@@ -134,15 +134,13 @@ def _statistics_table(group: str, st: OutputStatistics, u) -> Table:
              + (_largest(lim.rank) if lim.rank is not None else
                 f"needs {lim.cases_needed} cases, {st.n} run") for lim in st.limits]
     for lim in st.limits:
-        if lim.order_bound is None:
+        if lim.not_normal is None or not lim.not_normal.any():
             continue
-        # round-off of a zero load (a free end) is no evidence either way
-        above = np.flatnonzero(lim.order_bound > lim.normal + 1e-9 * np.abs(st.maximum).max())
-        if above.size:
-            notes.append(f"at {above.size} of {st.stations.size} stations the "
-                         f"distribution-free {lim.level.label} bound exceeds the normal "
-                         "limit: the loads there are not normal (skewed to high values), "
-                         "so the normal limit is unconservative; use the order bound")
+        notes.append(f"at {int(lim.not_normal.sum())} of {st.stations.size} stations the "
+                     f"{lim.level.label} order bound lies too high for a normal population "
+                     f"(beyond its {100 * (1 - NOT_NORMAL_ALPHA):g} % range): the loads "
+                     "there are skewed to high values, the normal limit is unconservative; "
+                     "use the order bound")
     return Table(f"statistical loads: {st.output} over {group}", tuple(cols), tuple(rows),
                  note="; ".join(notes))
 

@@ -645,11 +645,14 @@ class Vehicle:
         and ``time`` (the vehicle is immutable), so the modes solved on it are kept."""
         key = (checks.choice("config", config, CONFIGS), checks.non_negative("time", time))
         memo = self._memo
-        if key not in memo:
-            while len(memo) >= CONFIGURATIONS_KEPT:
-                memo.pop(next(k for k in memo if k != "digest"))
-            memo[key] = configuration(self, config, time)
-        return memo[key]
+        found = memo.get(key)
+        if found is None:
+            found = configuration(self, config, time)
+            kept = [k for k in list(memo) if k != "digest"]  # a snapshot (threads)
+            for old in kept[:max(0, len(kept) + 1 - CONFIGURATIONS_KEPT)]:
+                memo.pop(old, None)
+            memo[key] = found
+        return found
 
     @property
     def g(self) -> float:
