@@ -12,6 +12,7 @@ from beams.mesh import MERGE_TOL, station_key
 from fem.checks import finite, integer, number, positive, real_array
 from fem.compare import dataclass_eq
 from fem.errors import InputError
+from fem.memo import memoized
 
 if TYPE_CHECKING:
     from beams.modes import Modes
@@ -153,16 +154,7 @@ class StickModel:
     def memoized(self, key: tuple, compute):
         """``compute()``, computed once per ``key`` for this model (a few dozen kept, the
         oldest dropped first). The results are shared: nothing may modify them."""
-        memo = self._memo
-        found = memo.get(key, _NONE)
-        if found is _NONE:
-            found = compute()
-            # list(): a snapshot, so another thread's insert cannot break the loop (a Dask
-            # worker's threads share one vehicle); pop(k, None): nor its eviction
-            for old in list(memo)[:max(0, len(memo) + 1 - MEMO_SIZE)]:
-                memo.pop(old, None)
-            memo[key] = found
-        return found
+        return memoized(self._memo, key, compute, MEMO_SIZE)
 
     # --- construction ------------------------------------------------------------
 
@@ -290,8 +282,6 @@ class StickModel:
         return solve_static(self, forces, moments, distributed, axial_acceleration,
                             thrust_station, stations)
 
-
-_NONE = object()  # a memo miss (None may be a result)
 
 #: Solutions kept per model (:meth:`StickModel.memoized`): a campaign case asks for a
 #: handful (modes on one or two meshes, their matrices); the bound caps the memory of a

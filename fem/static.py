@@ -50,11 +50,7 @@ class StaticOperator:
 
     def solve(self, load: np.ndarray) -> StaticSolution:
         """The response to ``load`` (n_dof,) or (n_dof, n_cases)."""
-        F = np.asarray(load, dtype=float)
-        if F.shape[0] != self.n_dof:
-            raise InputError("load", F.shape, f"must have {self.n_dof} rows")
-        if not np.all(np.isfinite(F)):
-            raise InputError("load", "non-finite entries", "must be finite")
+        F = _checked_load(load, self.n_dof)
         rhs = np.concatenate([F, np.zeros((self.n_rigid, *F.shape[1:]))])
         sol = self.lu.solve(rhs)
         # The multipliers are the rigid-body accelerations: K x + M R alpha = F.
@@ -109,10 +105,16 @@ def static_solve(
     rigid : ndarray, shape (n_dof, r), optional
         Rigid-body motions that survive the supports.
     """
+    # checked before factorizing: a wrong load is an input error, whatever K is
+    F = _checked_load(load, sparse.csc_array(stiffness).shape[0])
+    return static_operator(stiffness, mass, rigid).solve(F)
+
+
+def _checked_load(load: np.ndarray, n_dof: int) -> np.ndarray:
+    """``load`` as floats, with ``n_dof`` rows and finite."""
     F = np.asarray(load, dtype=float)
-    n_dof = sparse.csc_array(stiffness).shape[0]
-    if F.shape[0] != n_dof:  # before factorizing: a wrong load is an input error
+    if F.shape[0] != n_dof:
         raise InputError("load", F.shape, f"must have {n_dof} rows")
     if not np.all(np.isfinite(F)):
         raise InputError("load", "non-finite entries", "must be finite")
-    return static_operator(stiffness, mass, rigid).solve(F)
+    return F

@@ -143,9 +143,7 @@ def variant(vehicle: Vehicle, params: Mapping[str, Any], regions: tuple[Region, 
             out = replace(out, joints=tuple(replace(j, stiffness=j.stiffness * f)
                                             for j in out.joints))
         else:  # rise_time
-            if out.longitudinal is None:
-                raise InputError(f"{where} rise_time", value,
-                                 f"the vehicle '{vehicle.name}' has no [longitudinal] table")
+            assert out.longitudinal is not None  # check_parameter
             out = replace(out, longitudinal=replace(out.longitudinal, rise_time=f))
     if np.any(stiff != 1.0) or np.any(mass != 1.0):
         out = replace(out, table=replace(table, EI=table.EI * stiff, KAG=table.KAG * stiff,

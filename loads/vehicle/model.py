@@ -24,6 +24,7 @@ import numpy as np
 
 from fem import checks
 from fem.errors import MISSING, InputError
+from fem.memo import memoized
 from loads.environment.flight_condition import FlightCondition
 from loads.environment.trajectory import Launch
 from loads.options import Options
@@ -644,15 +645,8 @@ class Vehicle:
         See :func:`loads.vehicle.configuration.configuration`; built once per ``config``
         and ``time`` (the vehicle is immutable), so the modes solved on it are kept."""
         key = (checks.choice("config", config, CONFIGS), checks.non_negative("time", time))
-        memo = self._memo
-        found = memo.get(key)
-        if found is None:
-            found = configuration(self, config, time)
-            kept = [k for k in list(memo) if k != "digest"]  # a snapshot (threads)
-            for old in kept[:max(0, len(kept) + 1 - CONFIGURATIONS_KEPT)]:
-                memo.pop(old, None)
-            memo[key] = found
-        return found
+        return memoized(self._memo, key, lambda: configuration(self, config, time),
+                        CONFIGURATIONS_KEPT, keep=("digest",))
 
     @property
     def g(self) -> float:
