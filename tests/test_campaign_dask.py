@@ -113,11 +113,10 @@ def dask_processes(tmp_path):
             p.wait(timeout=STARTUP_S)
 
 
-def test_a_killed_worker_not_replaced_stops_the_run_and_a_rerun_resumes(tmp_path,
-                                                                          dask_processes):
-    address, _, worker = dask_processes
-    c, store = campaign(12), tmp_path / "store"
-    after_first_record(store, worker.kill)  # SIGKILL
+def lost_run(c, store, address):
+    """Run ``c`` on ``address`` until the cluster is lost: the ClusterLost, raised within
+    the wait (no hang), and the names of the cases stored; the cases not done are
+    exactly the others."""
     t0 = time.monotonic()
     with pytest.raises(ClusterLost) as info:
         run_campaign(c, store, scheduler=address, progress=False, worker_wait_s=WAIT_S)
@@ -125,6 +124,15 @@ def test_a_killed_worker_not_replaced_stops_the_run_and_a_rerun_resumes(tmp_path
     err, finished = info.value, stored(c, store)
     assert finished and err.not_done
     assert set(err.not_done) == {x.name for x in c.cases} - finished
+    return err, finished
+
+
+def test_a_killed_worker_not_replaced_stops_the_run_and_a_rerun_resumes(tmp_path,
+                                                                          dask_processes):
+    address, _, worker = dask_processes
+    c, store = campaign(12), tmp_path / "store"
+    after_first_record(store, worker.kill)  # SIGKILL
+    err, finished = lost_run(c, store, address)
     message = str(err)
     assert "\n" not in message
     assert f"{address} has had no worker for 2 s" in message
@@ -157,13 +165,7 @@ def test_a_lost_scheduler_names_the_cases_not_done(tmp_path, dask_processes):
     address, scheduler, _ = dask_processes
     c, store = campaign(12), tmp_path / "store"
     after_first_record(store, scheduler.kill)  # SIGKILL
-    t0 = time.monotonic()
-    with pytest.raises(ClusterLost) as info:
-        run_campaign(c, store, scheduler=address, progress=False, worker_wait_s=WAIT_S)
-    assert time.monotonic() - t0 < WAIT_S + HANG_S
-    err, finished = info.value, stored(c, store)
-    assert finished and err.not_done
-    assert set(err.not_done) == {x.name for x in c.cases} - finished
+    err, finished = lost_run(c, store, address)
     assert str(err).startswith(f"lost the connection to the Dask scheduler at {address}: "
                                f"{len(err.not_done)} of 12 cases not done (")
     assert "\n" not in str(err)
