@@ -390,11 +390,26 @@ class StatisticsOptions(Options):
                           main=True)
 
 
+@dataclass(frozen=True)
+class DesignLoadsOptions(Options):
+    """``design-loads``: the design loads of the vehicle's load events (its
+    ``[[design.event]]`` tables, or one event of every kind that applies): bending
+    moment, shear and axial load along the vehicle per event and enveloped, with the
+    governing event and time, the equivalent line loads of the shell bays and their
+    margins of safety against the station table's allowables. Each event's analyses
+    run with the vehicle's own options."""
+
+    analysis: typing.ClassVar[str] = "design-loads"
+
+    events: str | None = option(None, "comma-separated names of the events to compute "
+                                "(default: every event)")
+
+
 #: Every analysis's options class, by analysis name.
 ANALYSIS_OPTIONS: dict[str, type[Options]] = {
     cls.analysis: cls for cls in (ModesOptions, GroundWindOptions, ReleaseOptions,
                                   ThrustOptions, ShockOptions, FlightOptions, NastranOptions,
-                                  StatisticsOptions)
+                                  StatisticsOptions, DesignLoadsOptions)
 }
 
 

@@ -104,7 +104,7 @@ def vehicle_in_units(toml, folder, system):
     csv = toml.parent / doc["vehicle"]["stations"]
     rows = [ln for ln in csv.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
     head = rows[0].split(",")
-    body = [",".join(repr(float(c) * scale(kinds[h])) if kinds.get(h) else c
+    body = [",".join(repr(float(c) * scale(kinds[h])) if kinds.get(h) and c.strip() else c
                      for h, c in zip(head, r.split(",", len(head) - 1))) for r in rows[1:]]
     (folder / csv.name).write_text("\n".join([rows[0], *body]) + "\n")
     return out

@@ -75,10 +75,13 @@ def test_bad_inputs_name_the_field(call, field):
 
 
 def event(name, M, V, P, when=None):
+    """A hand-made event: signed M, V (their magnitudes enter) and one axial load P
+    (compression positive, so its tension is -P)."""
     x = np.array([0.0, 5.0, 10.0, 15.0])
     w = when or ("",) * 4
-    return LoadEvent(name, x, np.array(M, float), np.array(V, float), np.array(P, float),
-                     w, w, w)
+    P = np.array(P, float)
+    return LoadEvent(name, x, np.abs(np.array(M, float)), np.abs(np.array(V, float)),
+                     P, -P, w, w, w, w)
 
 
 def test_envelope_names_the_governing_event_and_time_per_station():
@@ -106,14 +109,33 @@ def test_envelope_names_the_governing_event_and_time_per_station():
     assert env.governing_events("compression")[-1] == (15.0, 15.0, "max q")
 
 
+def test_an_event_without_shear_takes_no_part_in_the_shear_envelope():
+    """The shock bounds give moments only: the shear envelope is that of the others,
+    and with no event carrying shear there is none (not a curve of zeros)."""
+    x = np.array([0.0, 1.0])
+    shock = LoadEvent("shock", x, np.array([5.0, 9.0]), None, np.zeros(2), np.zeros(2))
+    pad = LoadEvent("pad", x, np.array([1.0, 1.0]), np.array([2.0, 3.0]), np.ones(2),
+                    -np.ones(2))
+    env = envelope([shock, pad])
+    assert env.moment.event == ("shock", "shock")
+    assert env.shear is not None and env.shear.event == ("pad", "pad")
+    assert envelope([shock]).shear is None and envelope([shock]).governing_events("shear") == []
+
+
 def test_envelope_refuses_events_on_other_stations_or_with_one_name():
     a = event("a", [0, 1, 2, 3], [0] * 4, [0] * 4)
-    b = LoadEvent("b", np.array([0.0, 5.0, 10.0]), np.zeros(3), np.zeros(3), np.zeros(3))
+    b = LoadEvent("b", np.array([0.0, 5.0, 10.0]), np.zeros(3), np.zeros(3), np.zeros(3),
+                  np.zeros(3))
     with pytest.raises(InputError, match="differ from event 'a'"):
         envelope([a, b])
     with pytest.raises(InputError, match="must be unique"):
         envelope([a, a])
     with pytest.raises(InputError, match="one value per station"):
-        LoadEvent("c", np.array([0.0, 1.0]), np.zeros(3), np.zeros(2), np.zeros(2))
+        LoadEvent("c", np.array([0.0, 1.0]), np.zeros(3), np.zeros(2), np.zeros(2),
+                  np.zeros(2))
     with pytest.raises(InputError, match="increasing"):
-        LoadEvent("d", np.array([1.0, 0.0]), np.zeros(2), np.zeros(2), np.zeros(2))
+        LoadEvent("d", np.array([1.0, 0.0]), np.zeros(2), np.zeros(2), np.zeros(2),
+                  np.zeros(2))
+    with pytest.raises(InputError, match="magnitudes"):
+        LoadEvent("e", np.array([0.0, 1.0]), np.array([1.0, -1.0]), None, np.zeros(2),
+                  np.zeros(2))

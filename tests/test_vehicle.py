@@ -126,8 +126,8 @@ def test_bad_vehicle_files_name_the_key(tmp_path, old, new, match):
     "old, new, match",
     [
         # gap between bays 4 and 5 (file lines 10 and 11)
-        ("5.000,6.500,", "5.000,6.400,", "default_stations.csv line 11 x_fwd = 6.5: leaves a gap"),
-        ("0.000,1.500,1.6965e+08", "0.000,1.500,abc", "default_stations.csv line 7 EI = 'abc'"),
+        ("5.000,6.500,", "5.000,6.400,", "default_stations.csv line 16 x_fwd = 6.5: leaves a gap"),
+        ("0.000,1.500,1.6965e+08", "0.000,1.500,abc", "default_stations.csv line 12 EI = 'abc'"),
     ],
 )
 def test_bad_station_tables_name_row_and_column(tmp_path, old, new, match):

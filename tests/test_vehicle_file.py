@@ -104,25 +104,26 @@ def test_bad_vehicle_file_is_one_line_naming_file_key_and_value(tmp_path, old, n
 
 
 CSV_CASES = [
-    ("0.000,1.500,1.6965e+08", "0.000,1.500,1.6965e+08x", "line 7 EI = '1.6965e+08x': must "
+    ("0.000,1.500,1.6965e+08", "0.000,1.500,1.6965e+08x", "line 12 EI = '1.6965e+08x': must "
                                                           "be a number"),
-    ("0.000,1.500,1.6965e+08", "0.000,1.500,nan", "line 7 EI = 'nan': must be finite"),
+    ("0.000,1.500,1.6965e+08", "0.000,1.500,nan", "line 12 EI = 'nan': must be finite"),
     ("0.000,1.500,1.6965e+08,2.5918e+08", "0.000,1.500,1.6965e+08,inf", None),  # KAG = inf ok
-    ("0.000,1.500,1.6965e+08", "0.000,1.500,-1.6965e+08", "line 7 EI = -169650000.0: must "
+    ("0.000,1.500,1.6965e+08", "0.000,1.500,-1.6965e+08", "line 12 EI = -169650000.0: must "
                                                           "be > 0"),
-    ("1.500,3.500,", "1.400,3.500,", "line 8 x_fwd = 1.4: overlaps the previous bay"),
-    ("1.500,3.500,", "3.600,3.500,", "line 8 x_aft = 3.5: must lie aft of x_fwd 3.6"),
-    ("x_fwd,x_aft,EI,KAG,EA,rhoA,rhoI,diameter,note", "x_fwd,x_aft,EI,KAG,EA,rhoA,diameter,note",
+    ("1.500,3.500,", "1.400,3.500,", "line 13 x_fwd = 1.4: overlaps the previous bay"),
+    ("1.500,3.500,", "3.600,3.500,", "line 13 x_aft = 3.5: must lie aft of x_fwd 3.6"),
+    ("x_fwd,x_aft,EI,KAG,EA,rhoA,rhoI,diameter,", "x_fwd,x_aft,EI,KAG,EA,rhoA,diameter,",
      "missing rhoI"),
-    ("x_fwd,x_aft,EI,KAG,EA,rhoA,rhoI,diameter,note", "x_fwd,x_aft,EIx,KAG,EA,rhoA,rhoI,"
-     "diameter,note", "column = 'EIx': unknown; did you mean 'EI'?"),
+    ("x_fwd,x_aft,EI,KAG,EA,rhoA,rhoI,diameter,", "x_fwd,x_aft,EIx,KAG,EA,rhoA,rhoI,"
+     "diameter,", "column = 'EIx': unknown; did you mean 'EI'?"),
     ("0.000,1.500,1.6965e+08,2.5918e+08,1.3572e+09,90.0,11.25,1.000,",
-     "0.000,1.500,1.6965e+08,2.5918e+08,1.3572e+09,90.0,11.25,", "line 7 = '8 fields'"),
+     "0.000,1.500,1.6965e+08,2.5918e+08,1.3572e+09,90.0,11.25,", "line 12 = '11 fields'"),
     # a bay aft of the first stage's aft station would belong to no stage
     ('engines are point masses"', 'engines are point masses"\n30.000,31.000,4.5804e+09,'
-     '7.7754e+08,4.0715e+09,230.0,258.75,3.000,"extra"', "aft_station = 30.0: must be the "
+     '7.7754e+08,4.0715e+09,230.0,258.75,3.000,,,,"extra"', "aft_station = 30.0: must be the "
                                                           "aft end of the station table (31)"),
-    ("diameter,note", "diameter,EI", "line 6 column = 'EI': is given twice"),
+    ("diameter,allowable", "diameter,EI,allowable", "line 11 column = 'EI': is given "
+     "twice"),
 ]
 
 
@@ -215,7 +216,10 @@ def test_variants_built_in_code_pass_the_reader_checks():
 def test_files_of_the_format_before_the_version_key_load_with_the_same_results():
     old, new = load_vehicle(LEGACY), default_vehicle()
     assert old.units.name == "SI" and old.gravity == new.gravity
-    assert old.table == new.table and old.masses == new.masses and old.tanks == new.tanks
+    # the default file has grown design data since (ullage pressures, allowables)
+    bare = [replace(t, ullage_pressure=0.0, pressure_times=(), pressure_values=())
+            for t in new.tanks]
+    assert old.table == new.table and old.masses == new.masses and list(old.tanks) == bare
     assert old.control == new.control and old.launcher == new.launcher
     for config, t in (("launcher", 0.0), ("flight", 60.0)):
         a, b = old.configuration(config, t).modes(10), new.configuration(config, t).modes(10)

@@ -159,6 +159,15 @@ class GroundWindLoads:
         """(n_elements, 2) ``k sigma`` of the oscillatory lift moment."""
         return self.lift_factor * self.lift.rms_moment
 
+    @property
+    def resultant_shear(self) -> np.ndarray:
+        """(n_elements, 2) the eq. 46 resultant of the shear: ``hypot(|V_DS| + k sigma_VD,
+        k sigma_VL)``, with the moment's peak factors at each section (a Davenport factor
+        grows as ``sqrt(2 ln nu T)``: the shear's own zero-crossing rate would change it
+        by a few per cent at most)."""
+        along = np.abs(self.steady.shear) + self.drag_factor * np.sqrt(self.drag.shear)
+        return np.hypot(along, self.lift_factor * np.sqrt(self.lift.shear))
+
     def plane_moment(self, azimuth: float) -> np.ndarray:
         """(n_elements, 2) moment in a body plane ``azimuth`` degrees from the wind
         direction: the along-wind part ``|M_DS| + k sigma_OD`` and the across-wind

@@ -25,7 +25,13 @@ from tqdm.auto import tqdm
 
 from loads.options import Options
 from loads.report.output import Output
-from loads.report.sections import REPORT_ANALYSES, Section, command_line, standard_sections
+from loads.report.sections import (
+    REPORT_ANALYSES,
+    SHOWN_FIRST,
+    Section,
+    command_line,
+    standard_sections,
+)
 from loads.vehicle import Vehicle
 from loads.version import package_version
 
@@ -113,6 +119,8 @@ def run_report(vehicle: Vehicle, out: Path, progress: bool = False,
             line = f"{type(err).__name__}: {err}".splitlines()[0]
             runs.append(SectionRun(s, "failed", cmd, time.perf_counter() - t0, error=line,
                                    trace=traceback.format_exc(limit=6)))
+    # the design loads run last (they reuse the analyses) and are shown first
+    runs.sort(key=lambda r: r.section.analysis.name not in SHOWN_FIRST)
     version = package_version()
     path = out / "report.html"
     path.write_text(render(vehicle, tuple(runs), version, out))

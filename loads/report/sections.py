@@ -19,7 +19,9 @@ from loads.analyses.release import launch_in_wind
 from loads.analyses.shock import shock_analysis
 from loads.analyses.thrust import release_study
 from loads.campaign import load_campaign, run_campaign
+from loads.design.loads import design_loads
 from loads.options import (
+    DesignLoadsOptions,
     FlightOptions,
     GroundWindOptions,
     ModesOptions,
@@ -31,6 +33,7 @@ from loads.options import (
     ThrustOptions,
 )
 from loads.report.campaign import campaign_output
+from loads.report.design import design_output
 from loads.report.flight import flight_output
 from loads.report.ground_wind import ground_wind_output
 from loads.report.modes import modes_output
@@ -148,6 +151,13 @@ def _run_statistics(vehicle: Vehicle, options: StatisticsOptions, out: Path, don
     return result, campaign_output(result, folder)
 
 
+def _run_design(vehicle: Vehicle, options: DesignLoadsOptions, out: Path, done: Done):
+    names = tuple(n.strip() for n in (options.events or "").split(",") if n.strip())
+    # the report's sections ran with the vehicle's options: their results are reused
+    d = design_loads(vehicle, done, names)
+    return d, design_output(d, out)
+
+
 def _run_nastran(vehicle: Vehicle, options: NastranOptions, out: Path, done: Done):
     return None, nastran_output(vehicle, options, out)
 
@@ -166,6 +176,8 @@ ANALYSES: dict[str, Analysis] = {a.name: a for a in (
              FlightOptions, _flight_applies, _run_flight),
     Analysis("statistics", "Statistical loads (Monte-Carlo campaign)", StatisticsOptions,
              _statistics_applies, _run_statistics),
+    Analysis("design-loads", "Design loads: events, envelope, line loads, margins",
+             DesignLoadsOptions, lambda v, o: None, _run_design),
     Analysis("nastran", "NASTRAN bulk-data deck", NastranOptions,
              lambda v, o: _needs_launcher(v) if o.config == "launcher" else None,
              _run_nastran),
@@ -182,10 +194,13 @@ class Section:
     options: Options
 
 
-#: The report's sections by default, in order ("modes" expands to the launcher and
-#: every flight time of the vehicle).
+#: The report's sections by default, in the order they run ("modes" expands to the
+#: launcher and every flight time of the vehicle). The design loads run last, reusing
+#: the analyses' results, and are shown first (:data:`SHOWN_FIRST`).
 REPORT_ANALYSES = ("modes", "ground-wind", "release", "thrust", "shock", "flight",
-                   "statistics")
+                   "statistics", "design-loads")
+#: Sections the report shows before the others, whatever order they ran in.
+SHOWN_FIRST = ("design-loads",)
 
 
 def standard_sections(vehicle: Vehicle, analyses: tuple[str, ...] = REPORT_ANALYSES,

@@ -25,6 +25,7 @@ import numpy as np
 from fem import checks
 from fem.errors import MISSING, InputError
 from fem.memo import memoized
+from loads.design.spec import Allowables, DesignSpec
 from loads.environment.flight_condition import FlightCondition
 from loads.environment.trajectory import Launch
 from loads.options import Options
@@ -170,10 +171,25 @@ class Tank:
     radius: float
     density: float
     propellant_mass: float
+    ullage_pressure: float = 0.0
+    pressure_times: tuple[float, ...] = ()
+    pressure_values: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         _text("name", self.name)
         checks.integer("stage", self.stage)
+        checks.finite("ullage_pressure", self.ullage_pressure)
+        times = tuple(checks.non_negative(f"pressure_times[{i}]", t)
+                      for i, t in enumerate(self.pressure_times))
+        values = tuple(checks.finite(f"pressure_values[{i}]", p)
+                       for i, p in enumerate(self.pressure_values))
+        if len(times) != len(values):
+            raise InputError("pressure_values", len(values), f"needs one per "
+                             f"pressure_times ({len(times)})")
+        if any(b <= a for a, b in zip(times, times[1:])):
+            raise InputError("pressure_times", list(times), "must increase")
+        object.__setattr__(self, "pressure_times", times)
+        object.__setattr__(self, "pressure_values", values)
         checks.finite("top", self.top)
         checks.finite("bottom", self.bottom)
         checks.positive("radius", self.radius)
@@ -185,6 +201,14 @@ class Tank:
         if self.propellant_mass > self.capacity * (1 + 1e-9):
             raise InputError("propellant_mass", self.propellant_mass,
                              f"exceeds the tank's capacity {self.capacity:.6g}")
+
+    def pressure_at(self, time: float) -> float:
+        """Ullage pressure above the outside at ``time`` s from lift-off: the schedule
+        ``pressure_times``/``pressure_values`` interpolated linearly and held beyond its
+        ends, else ``ullage_pressure`` (the pad and lift-off value)."""
+        if not self.pressure_times:
+            return float(self.ullage_pressure)
+        return float(np.interp(time, self.pressure_times, self.pressure_values))
 
     @property
     def capacity(self) -> float:
@@ -539,6 +563,9 @@ class Vehicle:
     flight_conditions : points of the trajectory for the in-flight analyses.
     trajectory : the flight path (a table or a computed ascent); None: none.
     flight_times : s from lift-off, the flight configurations the report shows.
+    design : factors of safety and load events (``[design]``; default: the usual
+        factors and the default events of :func:`loads.design.loads.default_events`).
+    allowables : line-load allowables per bay (optional station-table columns).
     settings : analysis options read from the file's ``[analysis.<name>]`` tables (one
         instance per analysis named; :meth:`options` gives the defaults for the others).
     source : the files it was read from (None when built in Python); not part of its
@@ -563,6 +590,8 @@ class Vehicle:
     flight_conditions: tuple[FlightCondition, ...] = ()
     trajectory: TrajectoryInput | None = None
     flight_times: tuple[float, ...] = (0.0,)
+    design: DesignSpec = field(default_factory=DesignSpec)
+    allowables: Allowables | None = None
     settings: tuple[Options, ...] = ()
     source: Source | None = field(default=None, compare=False, repr=False)
     # Configurations already built (see StickModel.memoized): a campaign's cases of one
@@ -591,8 +620,15 @@ class Vehicle:
         times = _items("[analysis] flight_times", self.flight_times, (int, float))
         object.__setattr__(self, "flight_times", tuple(
             checks.non_negative(f"[analysis] flight_times[{i}]", t) for i, t in enumerate(times)))
+        if not isinstance(self.design, DesignSpec):
+            raise InputError("design", type(self.design).__name__, "must be a DesignSpec")
+        n_bays = len(self.table.stations) - 1
+        if self.allowables is not None and len(self.allowables.compression) != n_bays:
+            raise InputError("allowables", len(self.allowables.compression),
+                             f"needs one row per bay ({n_bays})")
         for name, part in (("launcher", Launcher), ("longitudinal", Longitudinal),
-                           ("control", ControlSystem), ("trajectory", TrajectoryInput)):
+                           ("control", ControlSystem), ("trajectory", TrajectoryInput),
+                           ("allowables", Allowables)):
             val = getattr(self, name)
             if val is not None and not isinstance(val, part):
                 raise InputError(name, type(val).__name__, f"must be a {part.__name__} or None")

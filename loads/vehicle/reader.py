@@ -19,6 +19,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from fem.errors import MISSING, InputError
+from loads.design.spec import Allowables, DesignSpec, EventSpec
 from loads.options import Options, did_you_mean, nearest, options_class
 from loads.units import unit_system
 from loads.vehicle import schema
@@ -72,6 +73,7 @@ def load_vehicle(path: str | Path) -> Vehicle:
     csv_path = path.parent / head["stations"]
     csv_text = _read_text(csv_path, f"{path.name} [vehicle] stations")
     table = read_station_table(csv_path, csv_text)
+    allowables = read_allowables(csv_path, csv_text)
 
     def items(key: str, spec: schema.Table, make: Callable[..., T]) -> tuple[T, ...]:
         out = []
@@ -95,11 +97,12 @@ def load_vehicle(path: str | Path) -> Vehicle:
     stages = items("stage", schema.STAGE, Stage)
     masses = items("mass", schema.MASS, PointItem)
     joints = items("joint", schema.JOINT, JointItem)
-    tanks = items("tank", schema.TANK, Tank)
+    tanks = items("tank", schema.TANK, _tank)
     motors = items("motor", schema.MOTOR, Motor)
     fins = items("fin", schema.FIN, Fin)
     conditions = items("flight_condition", schema.FLIGHT_CONDITION, ConditionInput)
     control = _control(r, doc.get("control"))
+    design = _design(r, doc.get("design"))
     trajectory = None if "trajectory" not in doc else _trajectory(r, path, doc["trajectory"])
     try:
         vehicle = Vehicle(
@@ -109,11 +112,31 @@ def load_vehicle(path: str | Path) -> Vehicle:
             fins=fins,
             launcher=launcher, longitudinal=longitudinal, control=control,
             trajectory=trajectory, flight_times=tuple(analysis["flight_times"]),
-            settings=settings, source=Source(path, text, csv_path, csv_text))
+            design=design, allowables=allowables, settings=settings,
+            source=Source(path, text, csv_path, csv_text))
         # conditions last: those taken from the trajectory need the vehicle built
         return with_conditions(vehicle, conditions)
     except InputError as err:
         raise InputError(f"{path.name} {err.field}", err.value, err.expected) from None
+
+
+def _tank(**kw: Any) -> Tank:
+    kw = kw | {k: tuple(kw[k]) for k in ("pressure_times", "pressure_values")}
+    return Tank(**kw)
+
+
+def _design(r: _Reader, raw: dict | None) -> DesignSpec:
+    if raw is None:
+        return DesignSpec()
+    kw = r.keys(raw, schema.DESIGN, "[design]")
+    events = []
+    for i, ev in enumerate(kw.pop("event", [])):
+        where = f"[[design.event]] {i + 1} ('{ev.get('name', '')}')"
+        e = r.keys(ev, schema.EVENT, where)
+        if e["lateral"] is not None:
+            e["lateral"] = tuple(e["lateral"])
+        events.append(r.build(where, EventSpec, **e))
+    return r.build("[design]", DesignSpec, events=tuple(events), **kw)
 
 
 def _options(name: str) -> Callable[..., Options]:
@@ -214,13 +237,13 @@ def read_station_table(path: str | Path, text: str | None = None) -> StationTabl
     text = _read_text(path, "station table") if text is None else text
     valid = [c for c, _, _ in schema.CSV_COLUMNS]
     lines, rows, header = _csv_table(path, text, valid, "a header line and one row per bay")
-    missing = [c for c in valid if c != "note" and c not in header]
+    missing = [c for c in valid if c not in OPTIONAL_COLUMNS and c not in header]
     if missing:
         raise InputError(f"{path.name} line {lines[0][0]} columns", header,
                          f"missing {', '.join(missing)}")
     if len(rows) < 2:
         raise InputError(f"{path.name}", "no rows", "needs at least one bay")
-    data: dict[str, list[float]] = {c: [] for c in valid if c != "note"}
+    data: dict[str, list[float]] = {c: [] for c in valid if c not in OPTIONAL_COLUMNS}
     notes = []
     for (line_no, _), row in zip(lines[1:], rows[1:]):
         if len(row) != len(header):
@@ -254,6 +277,36 @@ def read_station_table(path: str | Path, text: str | None = None) -> StationTabl
             n, col = field[4:].split(" ", 1)
             field = f"line {line_of[int(n) - 1]} {col}"
         raise InputError(f"{path.name} {field}", err.value, err.expected) from None
+
+
+#: Station-table columns that may be left out: the note and the line-load allowables.
+ALLOWABLE_COLUMNS = ("allowable_compression", "allowable_tension", "allowable_tension_yield")
+OPTIONAL_COLUMNS = ("note", *ALLOWABLE_COLUMNS)
+
+
+def read_allowables(path: str | Path, text: str | None = None) -> Allowables | None:
+    """The line-load allowables of a station CSV (None without any allowable column); an
+    empty cell gives that bay none. Errors name the file, the line and the column."""
+    path = Path(path)
+    text = _read_text(path, "station table") if text is None else text
+    lines, rows, header = _csv_table(path, text, [c for c, _, _ in schema.CSV_COLUMNS],
+                                     "a header line and one row per bay")
+    given = [c for c in ALLOWABLE_COLUMNS if c in header]
+    if not given:
+        return None
+    cols: dict[str, list[float | None]] = {c: [] for c in ALLOWABLE_COLUMNS}
+    for (line_no, _), row in zip(lines[1:], rows[1:]):
+        cells = dict(zip(header, (c.strip() for c in row)))
+        for c in ALLOWABLE_COLUMNS:
+            cell = cells.get(c, "")
+            v = None if cell == "" else _csv_number(path.name, line_no, c, cell)
+            if v is not None and not v > 0:
+                raise InputError(f"{path.name} line {line_no} {c}", cell, "must be > 0 "
+                                 "(an empty cell: no allowable for the bay)")
+            cols[c].append(v)
+    return Allowables(tuple(cols["allowable_compression"]),
+                      tuple(cols["allowable_tension"]),
+                      tuple(cols["allowable_tension_yield"]))
 
 
 def _csv_table(path: Path, text: str, valid: Sequence[str], needs: str
@@ -399,6 +452,16 @@ class _Reader:
                                  + ", ".join(f'"{c}"' for c in key.choices)
                                  + (f'; did you mean "{close}"?' if close else ""))
             return value
+        if key.type == "texts":
+            if not isinstance(value, list) or any(not isinstance(v, str) for v in value):
+                raise InputError(field, _brief(value), "must be a list of texts in quotes")
+            for v in value:
+                if key.choices and v not in key.choices:
+                    close = nearest(v, key.choices)
+                    raise InputError(field, v, "must be one of "
+                                     + ", ".join(f'"{c}"' for c in key.choices)
+                                     + (f'; did you mean "{close}"?' if close else ""))
+            return list(value)
         if key.type == "numbers":
             if not isinstance(value, list) or any(
                     isinstance(v, bool) or not isinstance(v, (int, float)) for v in value):

@@ -13,6 +13,7 @@ import typing
 from dataclasses import MISSING, dataclass, fields
 from typing import Any, Literal
 
+from loads.design.spec import AXIAL_SOURCES, COMBINATIONS, KINDS, LATERAL_SOURCES
 from loads.options import ANALYSIS_OPTIONS, Options
 from loads.units import UNIT_SYSTEMS, unit_system
 from loads.vehicle.control import SWIVEL_EQUATIONS
@@ -26,7 +27,7 @@ from loads.vehicle.model import (
 
 FORMAT_VERSION = 1
 
-Type = Literal["number", "integer", "text", "bool", "numbers", "table"]
+Type = Literal["number", "integer", "text", "bool", "numbers", "texts", "table"]
 
 
 class _Required:
@@ -148,6 +149,12 @@ TANK = Table("tank", True, (
     Key("density", "number", "density", REQUIRED, "liquid density, > 0"),
     Key("propellant_mass", "number", "mass", REQUIRED, "loaded liquid, at most the "
         "capacity"),
+    Key("ullage_pressure", "number", "pressure", 0.0, "ullage pressure above the outside "
+        "on the pad (relieves the wall's compression in the design loads; 0: vented)"),
+    Key("pressure_times", "numbers", "time", [], "s from lift-off of a pressure schedule "
+        "in flight (none: ullage_pressure throughout)"),
+    Key("pressure_values", "numbers", "pressure", [], "the pressure at each "
+        "pressure_times, linear between, held beyond"),
 ), "liquid-propellant tanks: upright flat-bottom cylinders")
 
 MOTOR = Table("motor", True, (
@@ -276,6 +283,29 @@ TRAJECTORY = Table("trajectory", False, (
     Key("dt", "number", "time", Described("0.1 s"), "computed: output interval"),
 ), "the flight path: a table, or a planar point-mass ascent in the 1976 standard "
    "atmosphere")
+EVENT = Table("design.event", True, (
+    Key("name", "text", None, REQUIRED, "label, unique"),
+    Key("kind", "text", None, REQUIRED, "what happens then; sets the defaults of the "
+        "keys below (README, \"Design loads\")", tuple(KINDS)),
+    Key("lateral", "texts", None, Described("the kind's"), "analyses whose moments and "
+        "shears the event takes", LATERAL_SOURCES),
+    Key("axial", "text", None, Described("the kind's"), "axial load acting with them",
+        AXIAL_SOURCES),
+    Key("combine", "text", None, Described("the kind's"), "lateral loads of several "
+        "analyses: peaks added, root-sum-square, or one transient's instant",
+        COMBINATIONS),
+    Key("condition", "text", None, Described("the first"), "the [[flight_condition]] of a "
+        "flight event (name); \"stage N\" for a burnout of one stage"),
+    Key("drag", "number", "force", 0.0, "axial drag in flight, at the nose"),
+), "load events of the design loads (none: one of every kind that applies)")
+
+DESIGN = Table("design", False, (
+    Key("yield_factor", "number", None, 1.1, "factor of safety on yield (NASA-STD-5001B, "
+        "metallic, tested)"),
+    Key("ultimate_factor", "number", None, 1.4, "factor of safety on ultimate "
+        "(NASA-STD-5001B)"),
+), "design loads: factors of safety and load events", subtables=(EVENT,))
+
 ANALYSIS = Table("analysis", False, (
     Key("flight_times", "numbers", "time", [0.0], "flight configurations the report "
         "shows modes of"),
@@ -284,7 +314,8 @@ ANALYSIS = Table("analysis", False, (
 
 #: Tables a vehicle file may hold, in the order the reference lists them.
 TABLES: tuple[Table, ...] = (VEHICLE, MASS, JOINT, TANK, MOTOR, FIN, STAGE, LAUNCHER,
-                             LONGITUDINAL, CONTROL, FLIGHT_CONDITION, TRAJECTORY, ANALYSIS)
+                             LONGITUDINAL, CONTROL, FLIGHT_CONDITION, TRAJECTORY, DESIGN,
+                             ANALYSIS)
 #: Tables of a campaign declared in the vehicle file, read by :mod:`loads.campaign`.
 CAMPAIGN_TABLES = ("campaign", "case", "grid", "monte_carlo", "regions", "statistics")
 
@@ -297,7 +328,14 @@ CSV_COLUMNS: tuple[tuple[str, str | None, str], ...] = (
     ("EA", "force", "axial rigidity, > 0 (longitudinal model)"),
     ("rhoA", "mass_per_length", "structural mass per length, > 0"),
     ("rhoI", "rotary_inertia_per_length", "rotary inertia per length, >= 0"),
-    ("diameter", "length", "outer diameter, > 0 (aerodynamics, wind)"),
+    ("diameter", "length", "outer diameter, > 0 (aerodynamics, wind; the design loads' "
+     "shell radius is half of it)"),
+    ("allowable_compression", "line_load", "optional: buckling line-load allowable at "
+     "ultimate, > 0 (an empty cell: none for that bay)"),
+    ("allowable_tension", "line_load", "optional: tensile line-load allowable at "
+     "ultimate, > 0"),
+    ("allowable_tension_yield", "line_load", "optional: tensile line-load allowable at "
+     "yield, > 0"),
     ("note", None, "optional text"),
 )
 

@@ -6,6 +6,7 @@ None, so that running the cases writes no file."""
 
 from validation.cases import (
     axial_loads,
+    design_loads,
     distributed_liquid,
     flight_dynamics,
     ground_winds,
@@ -36,4 +37,5 @@ CASES = [
     ground_winds,
     shock_spectra,
     flight_dynamics,
+    design_loads,
 ]
