@@ -1,6 +1,7 @@
 """Lateral stick model of a missile: Timoshenko beam elements, point masses, slosh
 spring-masses, line masses (:mod:`beams.liquid` spreads a tank's liquid), joints and
-supports; modes, static response and mass properties.
+supports; modes, static response and mass properties; modes compared and tracked
+between configurations (:mod:`beams.correlation`).
 
 Units: consistent units (SI in examples). Coordinates and sign conventions are set once
 in :mod:`beams.conventions`: station ``x`` from the nose tip, positive aft; ``u``
@@ -8,6 +9,7 @@ lateral deflection; ``psi`` section rotation.
 """
 
 from beams.attachments import Clamp, GroundSpring, Joint, LineMass, PointMass, SloshMass
+from beams.correlation import ModeCorrelation, ModeTracks, track_modes
 from beams.model import StickModel
 from beams.modes import Modes
 from beams.properties import MassProperties
@@ -19,9 +21,12 @@ __all__ = [
     "Joint",
     "LineMass",
     "MassProperties",
+    "ModeCorrelation",
+    "ModeTracks",
     "Modes",
     "PointMass",
     "SloshMass",
     "StaticResponse",
     "StickModel",
+    "track_modes",
 ]

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from beams import correlation
 from beams.assembly import Assembled, assemble_model
 from beams.axial import AxialState, axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
@@ -155,6 +156,23 @@ class Modes:
             left_vectors=self.left_vectors / s,
             normalization=to,
         )
+
+    # --- comparison (beams.correlation) ------------------------------------------
+
+    def mac(self, other: Modes) -> correlation.ModeCorrelation:
+        """MAC between these modes (rows) and ``other`` (columns) on the translations of
+        their common DOF set (beam nodes of both meshes, slosh masses by tank). See
+        :func:`beams.correlation.mac`."""
+        return correlation.mac(self, other)
+
+    def cross_orthogonality(self, other: Modes, model: StickModel,
+                            other_model: StickModel | None = None,
+                            mass: correlation.Mass = "mean") -> correlation.ModeCorrelation:
+        """Normalized mass-weighted cross-orthogonality with ``other``: ``model`` is the
+        model these modes were solved on, ``other_model`` ``other``'s (default
+        ``model``); ``mass`` ``"mean"`` (of both), ``"first"`` or ``"second"``. See
+        :func:`beams.correlation.cross_orthogonality`."""
+        return correlation.cross_orthogonality(self, model, other, other_model, mass)
 
     # --- output ------------------------------------------------------------------
 
