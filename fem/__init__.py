@@ -10,11 +10,12 @@ from fem.assembly import ElementTable, assemble
 from fem.dofs import DofMap
 from fem.eigen import EigenSolution, eigensolve
 from fem.errors import InputError, ModelError
-from fem.modal import effective_mass, participation
+from fem.modal import effective_mass, modal_damping, participation
 from fem.static import StaticOperator, StaticSolution, static_operator, static_solve
 from fem.supports import Supports, surviving_rigid_modes
 from fem.transient import (
     CoarseStepWarning,
+    CoupledModalTransient,
     DirectResponse,
     ModalResponse,
     ModalTransient,
@@ -26,6 +27,7 @@ from fem.transient import (
 
 __all__ = [
     "CoarseStepWarning",
+    "CoupledModalTransient",
     "DirectResponse",
     "ModalResponse",
     "ModalTransient",
@@ -43,6 +45,7 @@ __all__ = [
     "Supports",
     "assemble",
     "effective_mass",
+    "modal_damping",
     "eigensolve",
     "participation",
     "static_operator",
