@@ -151,11 +151,14 @@ def independent_rhs(m):
         Fg = -Tc * d - T * (m.psi_g @ q)
         Q = np.zeros(nz)
         Q[0] = m.normal_force * aT + Fg - T * th
-        Q[1] = m.aero_moment * aT + (m.gimbal - m.cg) * Fg + T * (m.phi_g @ q)
+        # the swivel's CG shift off the thrust line, -m_e l a_x delta, and eq 23's
+        # pendulum on the engine's angle theta + psi_el(x_g) + delta (module docstring)
+        Q[1] = (m.aero_moment * aT + (m.gimbal - m.cg) * Fg + T * (m.phi_g @ q)
+                - e.mass * e.offset * ax * d)
         Q[2:2 + N] = (m.aero_force * aT + m.phi_g * Fg - 2 * m.zeta * m.omega * qd
                       - m.omega**2 * q)
         Q[-1] = (act.stiffness * (da - d) - e.damping * dd - e.spring * d
-                 - e.mass * e.offset * ax * (d + m.psi_g @ q))
+                 - e.mass * e.offset * ax * (d + th + m.psi_g @ q))
         zdd = np.linalg.solve(M, Q)
         th_fb, th_fb_rate = th + m.psi_gyro @ q, thd + m.psi_gyro @ qd
         err = c.attitude_gain * th_fb + c.rate_gain * th_fb_rate

@@ -7,7 +7,9 @@ Engine swivel (seed eqs 22-23)
 ``I_e = J_e + m_e l^2`` about the gimbal (``J_e`` about the engine CG, ``l`` the CG's
 distance aft of the gimbal). The fuller eq 23 adds the inertial coupling to the
 airframe's accelerations and the pendulum torque of the axial acceleration; the coupled
-model (:mod:`loads.flight`) writes both from one kinetic energy.
+model (:mod:`loads.flight.model`) writes the first from one kinetic energy and the second
+from the potential of the axial inertia field, whose partner is the pitching moment of
+the vehicle CG that the swivel moves off the thrust line.
 
 Nonlinear hydraulic damping (seed sec. 4.1)
 -------------------------------------------
@@ -42,8 +44,8 @@ class EngineSwivel:
     damping : ``B_e`` (moment s/rad), viscous damping at the gimbal (seals, bearings,
         hydraulic leakage and damping orifice); default 0.
     spring : ``K_e`` (moment/rad), direct spring between bell and airframe (bellows,
-        flex lines); default 0. The axial-acceleration pendulum torque is added by the
-        coupled model for eq 23; with eq 22 put it here if wanted.
+        flex lines); default 0. The axial-acceleration pendulum torque ``m_e l a_x`` is
+        added by the coupled model for eq 23; with eq 22 put it here if wanted.
     equation : ``"eq23"`` (default; inertial coupling to the airframe and pendulum term,
         symmetric kinetic energy) or ``"eq22"`` (the seed's short form: the engine
         equation does not see the airframe's accelerations; the airframe still feels

@@ -76,13 +76,17 @@ Forces (linear, small angles)
   moment ``T u_e`` of the thrust acting at the laterally deflected gimbal, ``u_e = sum
   phi_n(x_g) q_n``, in the pitch equation (eq 14's ``-(T_c + T_s) u_e`` in this sign
   convention; the distributed axial inertia forces add no net moment, since elastic
-  modes keep the CG). Its local share, with the axial inertia forces' couples, is the
-  P-delta moment of the axial load on the bent airframe: like the axial load in the
-  modes it is left out of the recovered bending moments (order ``T u_e``, at most
-  2.4 kN m in the default gust, 3 % of the peak moment).
+  modes keep the CG: the swivel, which moves the CG, is the exception, below). Its
+  local share, with the axial inertia forces' couples, is the P-delta moment of the
+  axial load on the bent airframe: like the axial load in the modes it is left out of
+  the recovered bending moments (order ``T u_e``, at most 2.4 kN m in the default gust,
+  3 % of the peak moment).
 * Engine (eq 23): ``K_a (delta_a - delta) - B_e delta' - K_e delta - m_e l a_x (delta +
-  psi_el(x_g))`` (the last is the pendulum torque of the axial acceleration; dropped
-  with ``equation="eq22"``, whose engine row also drops the inertial coupling).
+  theta + psi_el(x_g))`` (the last is the pendulum torque of the axial acceleration,
+  below; dropped with ``equation="eq22"``, whose engine row also drops the inertial
+  coupling).
+* Swivelled engine in the axial field (below): the pitching moment ``-m_e l a_x
+  delta``, with either engine equation.
 
 Sensing and control (eqs 20-21): gyros at ``x_gyro`` see ``theta_FB = theta + sum
 psi_n(x_gyro) q_n`` and its rate. The command is
@@ -93,6 +97,67 @@ psi_n(x_gyro) q_n`` and its rate. The command is
 (the seed's eq 21 with ``delta`` of this sign convention: a positive engine angle
 pushes the tail toward -y and turns the vehicle clockwise, ``theta`` decreasing, the
 nose toward +y).
+
+The axial inertia field and the swivelled engine
+------------------------------------------------
+In the axes that translate with the nominal motion (acceleration ``a_x = T / M`` toward
+``-x``, forward), every particle feels the axial inertia force ``m a_x`` toward ``+x``:
+a uniform field, with the potential ``V = -a_x sum m X`` (``X`` a particle's axial
+station in those axes). The vehicle with the engine clamped leaves ``sum m X`` unchanged
+to second order in ``theta`` and ``q`` (rigid pitch about the CG, modes that keep the
+CG), apart from the P-delta terms of the bent airframe, left out with the axial load in
+the modes. The swivel is what moves mass off the clamped shape: the engine CG lies ``l``
+aft of the gimbal on the engine axis, at the angle ``phi_0 + delta`` from the nominal
+path (``phi_0 = theta + psi_el(x_g)`` the airframe's angle at the gimbal), so that
+``X_e = X_g + l cos(phi_0 + delta)`` and, measured from the clamped engine,
+
+.. math::
+
+   V_\delta = -m_e a_x l \left[\cos(\phi_0 + \delta) - \cos\phi_0\right]
+             = m_e l a_x \left(\phi_0 \delta + \tfrac12 \delta^2\right) + O(3).
+
+Its Hessian is a *symmetric* stiffness (the engine in the accelerating frame is a
+pendulum hanging aft),
+
+.. math::
+
+   K_{\delta\delta} \mathrel{+}= m_e l a_x, \quad
+   K_{\delta\theta} = K_{\theta\delta} = m_e l a_x, \quad
+   K_{\delta n} = K_{n\delta} = m_e l a_x \psi_n(x_g),
+
+of which the model keeps all but ``K_n delta`` (rows ``q_n`` below):
+
+* Row ``theta``: the moment ``-m_e l a_x delta``. A swivel ``delta`` moves the vehicle
+  CG by ``m_e l delta / M`` toward ``+y``; the thrust through the gimbal misses it by
+  that much, a moment ``-T m_e l delta / M`` about it. The seed has it in eq 14 as
+  ``-(T_c + T_s) u_e`` with the moving axes' shift ``C_0 = -K_0 delta`` in ``u_e``. It
+  adds to the control moment ``-T_c (x_g - x_cg) delta`` with the same sign, by the
+  ratio ``m_e l / (M (x_g - x_cg))`` when all the thrust swivels (default vehicle:
+  ``1900 x 0.8 / (76 835 x 10.15) = 0.195 %``, which moves its rigid-body poles by
+  0.19-0.20 %; ``mu_c`` stays the thrust's share alone).
+* Rows ``q_n``: ``-m_e l a_x psi_n(x_g) delta``, the couple of the engine's axial load,
+  offset by ``l delta``, on each mode's rotation at the gimbal, is **left out**: the
+  gust loads of :mod:`loads.flight.response` recover the bending moment from load
+  patterns whose histories carry no such couple, and a modal force without its pattern
+  would part the mode-acceleration moment from the mode-displacement one (by 1.2e-3 of
+  the peak at x = 19.5 m with 40 modes, the couple's own static moment, where they
+  otherwise agree to 2e-5). Its share of the rigid-body poles is 1e-4 of theirs on the
+  default vehicle. Keeping it needs the couple ``-m_e l a_x delta`` in the engine-couple
+  pattern's history (at the engine CG: it differs from the gimbal only between the two,
+  where the recovered moment is not meaningful) together with ``K_n delta``.
+* Row ``delta``: the pendulum torque ``-m_e l a_x (delta + theta + psi_el(x_g))`` of
+  eq 23. Its ``theta`` part cancels the inertial coupling ``m_e l y''`` when the tilted
+  thrust accelerates the vehicle sideways, ``y'' = -a_x theta``: a rigid vehicle that
+  thrusts along its tilted axis leaves the engine unloaded, as it must, since the
+  acceleration then points along the body axis.
+
+The thrust itself does no work on ``delta`` (it acts at the gimbal, which ``delta`` does
+not move); its terms are the airframe rows' above and are not symmetric (a follower
+force has no potential). ``psi_el(x_g)``, the slope at the gimbal, stands for the chord
+``(phi_n(x_e) - phi_n(x_g)) / l`` from gimbal to engine CG, as eq 23's ``u_e'`` does: they
+differ by the bending of the short stub between the two. With ``equation="eq22"`` the
+engine row drops its share (``K_delta*``), as it drops the inertial coupling; the pitch
+row keeps ``K_theta_delta``, as the airframe keeps the engine's inertia.
 
 Example
 -------
@@ -163,8 +228,9 @@ class FlightModel:
     normal_force : ``N_alpha = int w dx`` (force/rad); center_of_pressure.
     reference_diameter : largest bay diameter of the flying stack (the caliber).
     mu_alpha : ``N_alpha (x_cg - x_cp) / I_c`` (1/s^2), > 0 statically unstable.
-    mu_c : ``T_c (x_g - x_cg) / I_c`` (1/s^2), control moment per rad of engine (None
-        in the open loop).
+    mu_c : ``T_c (x_g - x_cg) / I_c`` (1/s^2), the thrust's control moment per rad of
+        engine (the swivel's CG shift adds ``m_e l a_x / I_c``, module docstring; None in
+        the open loop).
     K0, K1 : seed eq 11 moving-axes factors (see the module docstring; None in the open
         loop).
     system : modes and pseudostatic loads of the load patterns (aero per unit
@@ -364,9 +430,10 @@ def flight_model(vehicle: Vehicle, condition: FlightCondition | None = None,
     ``[control]``, if any): closed loop for a burning gimballed stage with an autopilot,
     open loop otherwise (:func:`loop_of`; the module docstring).
 
-    ``n_modes`` counts the elastic bending-sloshing modes; ``stations`` are extra mesh
-    nodes for moment recovery.
+    ``n_modes`` counts the elastic bending-sloshing modes (at least 1: the gust responses
+    recover loads from them); ``stations`` are extra mesh nodes for moment recovery.
     """
+    checks.integer("n_modes", n_modes, minimum=1)
     condition = vehicle.flight_condition() if condition is None else condition
     control = vehicle.control if control is None else control
     phase = vehicle.phase(condition.time)
@@ -402,8 +469,12 @@ def build(model: StickModel, thrust: float, gimbal: float, condition: FlightCond
     station ``gimbal``: the closed loop with ``control`` (engines a point mass aft of
     ``gimbal``), the open loop with ``control=None`` (``note`` says why). ``fins``:
     ``(station, C_N_alpha x area)`` of each fin set, a concentrated normal force ``q
-    C_N_alpha A alpha_T`` added to the slender-body running load."""
-    checks.integer("n_modes", n_modes, minimum=1)
+    C_N_alpha A alpha_T`` added to the slender-body running load.
+
+    ``n_modes=0`` keeps no elastic mode: the rigid airframe, whose poles and margins
+    (:func:`loads.flight.stability.stability`) check the rigid-body loop against closed
+    forms; the gust responses of :mod:`loads.flight.response` need the modes."""
+    checks.integer("n_modes", n_modes, minimum=0)
     checks.ratio("bending_zeta", bending_zeta)
     checks.ratio("slosh_zeta", slosh_zeta)
     checks.non_negative("thrust", thrust)
@@ -594,7 +665,13 @@ def _with_engine(air: _Airframe, engine: EngineSwivel, acts: Actuator, Tc: float
     """The closed loop's second-order matrices: the airframe's with the engine angle
     ``delta`` appended (inertial coupling ``coupling = [m_e l, c_theta, c_n]``, the
     swiveled thrust ``-T_c delta`` at the gimbal, the actuator and engine springs and
-    damping, eq 23's pendulum); returns ``(M, K, C, aero, b_a, b_t)``."""
+    damping, the axial field on the swivelled engine); returns ``(M, K, C, aero, b_a,
+    b_t)``.
+
+    The axial field enters as the Hessian of ``V_delta = m_e l a_x (phi_0 delta +
+    delta^2 / 2)``, ``phi_0 = theta + psi_el(x_g)`` (module docstring): the engine row
+    (eq 23 only) and the pitch row's entry of its column; the modal rows' entries are
+    left out."""
     n0 = air.M.shape[0]
     nz = n0 + 1
     iq, idl = slice(2, n0), nz - 1
@@ -606,9 +683,14 @@ def _with_engine(air: _Airframe, engine: EngineSwivel, acts: Actuator, Tc: float
     Kz[:-1, idl] += air.gimbal * Tc  # F_g = -T_c delta at the gimbal
     Kz[idl, idl] += acts.stiffness + engine.spring
     Cz[idl, idl] += engine.damping
+    pend = engine.mass * engine.offset * a_x
+    # the CG shift m_e l delta / M off the thrust line, -m_e l a_x delta on the pitch:
+    # an airframe row, kept with eq 22 like the engine's inertia in Mz[:-1, idl]. Its
+    # couple on the modes (K_n_delta) waits for the recovery's load (module docstring).
+    Kz[1, idl] += pend
     if engine.equation == "eq23":
-        pend = engine.mass * engine.offset * a_x
         Kz[idl, idl] += pend
+        Kz[idl, 1] += pend  # the pendulum sees theta: K_delta_theta = K_theta_delta
         Kz[idl, iq] += pend * psi_g
     aero = np.append(air.aero, 0.0)
     b_a = np.zeros(nz)
