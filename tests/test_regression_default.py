@@ -1,6 +1,10 @@
 """The default vehicle's results are those of the code before the reorganization of loads/
 around one Vehicle (commit 68894e2, values in tests/data/default_vehicle_baseline.json,
-written by tests/data/make_baseline_68894e2.py on that commit).
+written by tests/data/make_baseline_68894e2.py on that commit). The flight entries and
+the campaign gust case were re-captured when the swivelled engine's CG-offset term
+entered the flight equations (issue 15; validated on its own in test_flight_swivel.py):
+it moved the poles by 1.0e-5 of their scale and the gust peaks by 9e-5 (the JSON's
+``flight_recaptured`` says so).
 
 Tolerance: round-off. Every quantity is compared with ``|new - old| <= 1e-9 x`` the largest
 magnitude of its table column (so that near-zero entries, e.g. the moment at the free
