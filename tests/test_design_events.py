@@ -203,3 +203,33 @@ def test_unknown_events_and_events_that_do_not_apply(vehicle):
     d = design_loads(v)
     assert [e.name for e in d.events] == ["b"]
     assert d.skipped == (("a", "no [[flight_condition]] named 'nowhere'"),)
+
+
+def test_campaign_envelopes_of_design_loads_over_a_vehicle_parameter(tmp_path):
+    """A grid of design-loads cases over the bending stiffness: the campaign envelope of
+    each design output is the largest of the cases, each case equal to design_loads of
+    its variant vehicle, and the moment changes with the stiffness (the outputs see it)."""
+    from loads.campaign import load_campaign, run_campaign
+    from loads.campaign.envelopes import envelopes
+    from loads.campaign.variants import variant
+
+    file = tmp_path / "c.toml"
+    file.write_text('[campaign]\nname = "design"\nvehicle = "default"\n\n[[grid]]\n'
+                    'analysis = "design-loads"\nname = "k{stiffness_scale}"\n'
+                    'events = "pad winds, stage 1 burnout"\n'
+                    "stiffness_scale = [0.8, 1.25]\n")
+    res = run_campaign(load_campaign(file), tmp_path / "store", progress=False)
+    assert res.failed == () and len(res.records) == 2
+    env = envelopes(res)
+    v = default_vehicle()
+    x = np.asarray(v.table.stations)
+    runs = []
+    for k in (0.8, 1.25):
+        d = design_loads(variant(v, {"stiffness_scale": k}),
+                         events=("pad winds", "stage 1 burnout"))
+        at = [int(np.argmin(np.abs(d.stations - s))) for s in x]
+        runs.append(d.envelope.moment.values[at])
+    # the store round-trips floats through JSON: exact
+    np.testing.assert_array_equal(env["design_moment"].maximum, np.maximum(*runs))
+    assert np.max(np.abs(runs[0] - runs[1])) > 1e-3 * np.max(runs[0])
+    assert {"design_compression", "design_shear", "design_line_load_compression"} <= set(env)

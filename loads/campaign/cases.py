@@ -23,6 +23,7 @@ from loads.analyses.release import launch_in_wind
 from loads.analyses.shock import shock_analysis
 from loads.analyses.thrust import release_study
 from loads.options import (
+    DesignLoadsOptions,
     FlightOptions,
     GroundWindOptions,
     ModesOptions,
@@ -199,6 +200,39 @@ def thrust_case(vehicle: Vehicle, options: Options) -> CaseOutput:
                       (Scalar("peak_compression", "force", float(comp.max())),))
 
 
+def design_loads_case(vehicle: Vehicle, options: Options) -> CaseOutput:
+    """The design loads of the vehicle's events (``events``: some of them by name): the
+    envelope over the events of the moment, shear, axial compression and tension and of
+    the compression line load, at the bay stations; the least margin of safety where
+    the station table gives allowables. Dispersing vehicle parameters then gives the
+    statistics of the design loads themselves."""
+    from loads.design.loads import design_loads  # noqa: PLC0415 - it imports the analyses
+
+    assert isinstance(options, DesignLoadsOptions)
+    names = tuple(n.strip() for n in (options.events or "").split(",") if n.strip())
+    d = design_loads(vehicle, events=names)
+    x = np.asarray(vehicle.table.stations, float)
+    tol = 1e-9 * float(np.ptp(x))
+    at = np.array([int(np.argmin(np.abs(d.stations - s))) for s in x])
+    if np.any(np.abs(d.stations[at] - x) > tol):  # design_stations keeps every bay station
+        raise ModelError("design-loads case: a bay station is missing from the design "
+                         "stations")
+    env = d.envelope
+    outs = [_station("design_moment", "moment", x, env.moment.values[at]),
+            _station("design_compression", "force", x, env.compression.values[at]),
+            _station("design_tension", "force", x, env.tension.values[at])]
+    if env.shear is not None:
+        outs.append(_station("design_shear", "force", x, env.shear.values[at]))
+    ll = np.max([np.where(e.present, d.line_loads[e.name].compression, -np.inf)
+                 for e in d.events], axis=0)
+    # a station no event holds (only upper-stage flight events) carries no line load
+    ll = np.where(np.isfinite(ll), ll, 0.0)
+    outs.append(_station("design_line_load_compression", "line_load", x, ll[at]))
+    least = [m.least for m in d.margins if m.least is not None and np.isfinite(m.least)]
+    scalars = (Scalar("least_margin", None, float(min(least))),) if least else ()
+    return CaseOutput(tuple(outs), scalars)
+
+
 #: Analyses a case can name: ``f(vehicle, options) -> CaseOutput``, and the options class
 #: each takes (a case's parameters are fields of it).
 ANALYSES: dict[str, Callable[[Vehicle, Options], CaseOutput]] = {
@@ -208,6 +242,7 @@ ANALYSES: dict[str, Callable[[Vehicle, Options], CaseOutput]] = {
     "gust": gust_case,
     "modes": modes_case,
     "thrust": thrust_case,
+    "design-loads": design_loads_case,
 }
 OPTIONS: dict[str, type[Options]] = {
     "release": ReleaseOptions,
@@ -216,4 +251,5 @@ OPTIONS: dict[str, type[Options]] = {
     "gust": FlightOptions,
     "modes": ModesOptions,
     "thrust": ThrustOptions,
+    "design-loads": DesignLoadsOptions,
 }
