@@ -1,7 +1,8 @@
 """Lateral stick model of a missile: Timoshenko beam elements, point masses, slosh
 spring-masses, line masses (:mod:`beams.liquid` spreads a tank's liquid), joints and
 supports; modes, static response and mass properties; modes compared and tracked
-between configurations (:mod:`beams.correlation`).
+between configurations (:mod:`beams.correlation`); the model's matrices and their
+export (:mod:`beams.matrices`).
 
 Units: consistent units (SI in examples). Coordinates and sign conventions are set once
 in :mod:`beams.conventions`: station ``x`` from the nose tip, positive aft; ``u``
@@ -10,6 +11,7 @@ lateral deflection; ``psi`` section rotation.
 
 from beams.attachments import Clamp, GroundSpring, Joint, LineMass, PointMass, SloshMass
 from beams.correlation import ModeCorrelation, ModeTracks, track_modes
+from beams.matrices import ModelMatrices, matrices_of, model_matrices
 from beams.model import StickModel
 from beams.modes import Modes
 from beams.properties import MassProperties
@@ -29,4 +31,7 @@ __all__ = [
     "StaticResponse",
     "StickModel",
     "track_modes",
+    "ModelMatrices",
+    "matrices_of",
+    "model_matrices",
 ]

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fem.compare import dataclass_eq
 from fem.errors import InputError
 
 
@@ -27,6 +28,9 @@ class DofMap:
 
     node: np.ndarray
     kind: tuple[str, ...]
+
+    __eq__ = dataclass_eq  # by value: the generated == raises on the node array
+    __hash__ = None  # type: ignore[assignment]  # holds an array
 
     def __post_init__(self) -> None:
         if len(self.node) != len(self.kind):

@@ -213,3 +213,14 @@ def test_supports_validation():
         Supports(spring_dofs=np.array([0]), spring_stiffness=np.array([-1.0]))
     with pytest.raises(InputError, match="spring_stiffness"):
         Supports(spring_dofs=np.array([0, 1]), spring_stiffness=np.array([1.0]))
+
+
+def test_dof_maps_compare_by_value():
+    """Two maps built apart are equal when their DOFs are (the generated == raised on the
+    node array), and differ when a node does."""
+    from fem.dofs import DofMap
+
+    a = DofMap(np.array([0, 0, 1]), ("u", "psi", "u"))
+    assert a == DofMap(np.array([0, 0, 1]), ("u", "psi", "u"))
+    assert a != DofMap(np.array([0, 0, 2]), ("u", "psi", "u"))
+    assert a != DofMap(np.array([0, 0, 1]), ("u", "psi", "w"))

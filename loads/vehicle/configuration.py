@@ -28,6 +28,7 @@ import numpy as np
 
 from beams import StickModel
 from beams.liquid import distributed_liquid
+from beams.matrices import ModelMatrices, model_matrices
 from beams.modes import Modes
 from beams.slosh import cylindrical_tank_slosh
 from fem import checks
@@ -79,6 +80,12 @@ class Configuration:
         first), axial load included."""
         return self.model.modes(n, axial_acceleration=self.axial_acceleration,
                                 thrust_station=self.thrust_station)
+
+    def matrices(self) -> ModelMatrices:
+        """M, K (the axial load's geometric stiffness and the follower thrust included)
+        and the DOF map that :meth:`modes` solves, on the same mesh
+        (:func:`beams.matrices.model_matrices`)."""
+        return model_matrices(self.model, self.axial_acceleration, self.thrust_station)
 
 
 def configuration(vehicle: Vehicle, config: str = "flight", time: float = 0.0
