@@ -2,7 +2,8 @@
 spring-masses, line masses (:mod:`beams.liquid` spreads a tank's liquid), joints and
 supports; modes, static response and mass properties; modes compared and tracked
 between configurations (:mod:`beams.correlation`); the model's matrices and their
-export (:mod:`beams.matrices`).
+export (:mod:`beams.matrices`); values anywhere along the beam and sensor tables
+(:mod:`beams.sampling`).
 
 Units: consistent units (SI in examples). Coordinates and sign conventions are set once
 in :mod:`beams.conventions`: station ``x`` from the nose tip, positive aft; ``u``
@@ -15,6 +16,7 @@ from beams.matrices import ModelMatrices, matrices_of, model_matrices
 from beams.model import StickModel
 from beams.modes import Modes
 from beams.properties import MassProperties
+from beams.sampling import SensorTable, StationValues, sensor_table
 from beams.static import StaticResponse
 
 __all__ = [
@@ -27,9 +29,12 @@ __all__ = [
     "ModeTracks",
     "Modes",
     "PointMass",
+    "SensorTable",
     "SloshMass",
     "StaticResponse",
+    "StationValues",
     "StickModel",
+    "sensor_table",
     "track_modes",
     "ModelMatrices",
     "matrices_of",

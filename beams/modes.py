@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from beams import correlation
+from beams import correlation, sampling
 from beams.assembly import Assembled, assemble_model
 from beams.axial import AxialState, axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
@@ -173,6 +174,19 @@ class Modes:
         ``model``); ``mass`` ``"mean"`` (of both), ``"first"`` or ``"second"``. See
         :func:`beams.correlation.cross_orthogonality`."""
         return correlation.cross_orthogonality(self, model, other, other_model, mass)
+
+    # --- values anywhere (beams.sampling) -----------------------------------------
+
+    def at(self, stations, model: StickModel,
+           what: Sequence[str] | str = sampling.DEFAULT_QUANTITIES, side: str = "aft"
+           ) -> sampling.StationValues:
+        """Deflection, rotation, slope, moment and/or shear (``what``) of every mode at
+        ``stations`` (any, not only nodes; at a node the section just ``side`` of it),
+        from the element holding each with its own shape functions and balance;
+        ``model`` is the model these modes were solved on (it has the section
+        properties the modes lack). Arrays (n_stations, n_modes). See
+        :func:`beams.sampling.modes_at`."""
+        return sampling.modes_at(self, model, stations, what, side)
 
     # --- output ------------------------------------------------------------------
 

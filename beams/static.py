@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from beams import sampling
 from beams.assembly import assemble_model
 from beams.axial import axial_condition
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
@@ -58,6 +60,17 @@ class StaticResponse:
     def shear_at(self, station: float, side: str = "aft") -> float:
         """Shear at a node station, on the section just ``"aft"`` or ``"fwd"``."""
         return _at(self, self.shear, station, side)
+
+    def at(self, stations, model: StickModel,
+           what: Sequence[str] | str = sampling.DEFAULT_QUANTITIES, side: str = "aft",
+           axial_acceleration: float = 0.0, thrust_station: float | None = None
+           ) -> sampling.StationValues:
+        """Deflection, rotation, slope, moment and/or shear (``what``) at ``stations``
+        (any, not only nodes), from the element holding each; ``model`` and the axial
+        condition are those this response was solved with (checked). Arrays
+        (n_stations,). See :func:`beams.sampling.static_at`."""
+        return sampling.static_at(self, model, stations, what, side, axial_acceleration,
+                                  thrust_station)
 
 
 def _at(res: StaticResponse, values: np.ndarray, station: float, side: str) -> float:
