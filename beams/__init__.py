@@ -19,6 +19,38 @@ from beams.properties import MassProperties
 from beams.sampling import SensorTable, StationValues, sensor_table
 from beams.static import StaticResponse
 
+
+# typing.get_type_hints resolves a signature's names in its module's globals. These
+# modules name classes of the modules that import them for type checkers only (an import
+# cycle otherwise), so they get the classes here, once every module is defined.
+def _resolve_annotations() -> None:
+    from beams import (  # noqa: PLC0415
+        assembly,
+        axial,
+        correlation,
+        liquid,
+        loading,
+        matrices,
+        model,
+        modes,
+        nastran,
+        properties,
+        sampling,
+        static,
+    )
+    from beams.slosh import SloshAnalog  # noqa: PLC0415
+
+    names = {"StickModel": StickModel, "Modes": Modes, "StaticResponse": StaticResponse,
+             "MassProperties": MassProperties, "Assembled": assembly.Assembled,
+             "SloshAnalog": SloshAnalog}
+    for m in (assembly, axial, correlation, liquid, loading, matrices, model, modes,
+              nastran, properties, sampling, static):
+        for name, cls in names.items():
+            vars(m).setdefault(name, cls)
+
+
+_resolve_annotations()
+
 __all__ = [
     "Clamp",
     "GroundSpring",

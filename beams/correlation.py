@@ -123,6 +123,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
+from matplotlib.figure import Figure
 from scipy import sparse
 from scipy.optimize import linear_sum_assignment
 
@@ -136,8 +137,6 @@ from fem.errors import InputError, ModelError
 from fem.export import write_table_csv
 
 if TYPE_CHECKING:
-    from matplotlib.figure import Figure
-
     from beams.modes import Modes
 
 Mass = Literal["mean", "first", "second"]
@@ -364,7 +363,6 @@ class ModeCorrelation:
     def plot(self, labels: tuple[str, str] = ("a", "b")) -> Figure:
         """The matrix of ``|values|`` as an image, modes labelled with their frequency;
         a new :class:`matplotlib.figure.Figure` (no pyplot state)."""
-        from matplotlib.figure import Figure  # noqa: PLC0415 - matplotlib only to plot
 
         n_a, n_b = self.values.shape
         fig = Figure(figsize=(1.6 + 0.42 * n_b, 1.2 + 0.36 * n_a), layout="constrained")
@@ -571,7 +569,6 @@ class ModeTracks:
         whose frequencies are round-off, left out), on a log frequency axis unless
         ``log`` is False; modes with no partner marked (lost: hollow down-triangle, born:
         hollow up-triangle). A new :class:`matplotlib.figure.Figure` (no pyplot state)."""
-        from matplotlib.figure import Figure  # noqa: PLC0415 - matplotlib only to plot
 
         fig = Figure(figsize=(6.5, 4.5), layout="constrained")
         ax = fig.subplots()

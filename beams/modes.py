@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from beams import correlation, sampling
 from beams.assembly import Assembled, assemble_model
@@ -21,8 +22,6 @@ from fem.export import write_table_csv, write_vtu
 from fem.solve import spd_solver
 
 if TYPE_CHECKING:
-    from matplotlib.figure import Figure
-
     from beams.model import StickModel
 
 KINDS = ("rigid", "slosh", "bending")

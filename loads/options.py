@@ -279,6 +279,11 @@ class ThrustOptions(Options):
         "the maxima read on the samples (the method before issue 13)")
 
 
+#: Pulse shapes, named as test specifications name them (MIL-STD-810H Method 516).
+PulseShape = Literal["half-sine", "haversine", "terminal-peak-sawtooth",
+                     "initial-peak-sawtooth", "triangle", "square"]
+
+
 @dataclass(frozen=True)
 class ShockOptions(Options):
     """``shock``: ground-shock bounds on the launcher (seed 001 sec. 5.4). The record is a
@@ -287,9 +292,6 @@ class ShockOptions(Options):
     of the spectra) and at least 20 per pulse, a whole number in the pulse."""
 
     analysis: typing.ClassVar[str] = "shock"
-    #: Pulse shapes, named as test specifications name them (MIL-STD-810H Method 516).
-    PulseShape = Literal["half-sine", "haversine", "terminal-peak-sawtooth",
-                         "initial-peak-sawtooth", "triangle", "square"]
 
     shape: PulseShape = option("half-sine", "shape of the ground-acceleration pulse",
                                main=True)

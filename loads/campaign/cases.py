@@ -223,7 +223,7 @@ def design_loads_case(vehicle: Vehicle, options: Options) -> CaseOutput:
             _station("design_tension", "force", x, env.tension.values[at])]
     if env.shear is not None:
         outs.append(_station("design_shear", "force", x, env.shear.values[at]))
-    ll = np.max([np.where(e.present, d.line_loads[e.name].compression, -np.inf)
+    ll = np.max([np.where(np.asarray(e.present), d.line_loads[e.name].compression, -np.inf)
                  for e in d.events], axis=0)
     # a station no event holds (only upper-stage flight events) carries no line load
     ll = np.where(np.isfinite(ll), ll, 0.0)

@@ -17,12 +17,9 @@ Units: consistent (the model's).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
-if TYPE_CHECKING:
-    from beams.model import StickModel
+from beams.model import StickModel
 
 
 def _profile_breaks(model: StickModel) -> np.ndarray:

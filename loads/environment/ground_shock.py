@@ -28,10 +28,10 @@ from scipy import signal as sps
 
 from fem import checks
 from fem.errors import InputError
-from loads.options import ShockOptions
+from loads.options import PulseShape
 
 #: The pulse shapes, in the options' order (one list: :class:`loads.options.ShockOptions`).
-PULSE_SHAPES: tuple[str, ...] = typing.get_args(ShockOptions.PulseShape)
+PULSE_SHAPES: tuple[str, ...] = typing.get_args(PulseShape)
 #: A pulse spans at least this many samples: with 4 steps a half-sine's crest is a sample
 #: and its piecewise-linear area is 5 % low (``(pi/4) cot(pi/8) / 2``); with 2 it is a
 #: triangle (21 % low), and a triangle's apex needs an even count.

@@ -179,7 +179,7 @@ Units: the vehicle's (consistent; angles in rad); moments in the convention of
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Literal
+from typing import Literal
 
 import control as ct
 import numpy as np
@@ -193,10 +193,8 @@ from loads.environment.flight_condition import FlightCondition
 from loads.flight.actuator import EngineSwivel
 from loads.options import FlightOptions
 from loads.response.recovery import ModalSystem, modal_system
+from loads.vehicle import Vehicle
 from loads.vehicle.control import Actuator, ControlSystem
-
-if TYPE_CHECKING:
-    from loads.vehicle import Vehicle
 
 #: Defaults from the one registry (:class:`loads.options.FlightOptions`): modal damping in
 #: flight, bending (seed: 0.5-1 % of critical) and slosh (ring-baffled tanks, ~1 %), and
