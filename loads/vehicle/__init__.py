@@ -3,6 +3,8 @@ handed to every analysis.
 
 * :mod:`loads.vehicle.model` - :class:`Vehicle` and its parts;
 * :mod:`loads.vehicle.reader` - :func:`load_vehicle` (TOML + station CSV);
+* :mod:`loads.vehicle.builder` - variants built in code (``with_mass``, ``with_fill``,
+  ...), checked as a file is, and :func:`to_files` (the vehicle back to TOML + CSV);
 * :mod:`loads.vehicle.schema` - the file format, declared once;
 * :mod:`loads.vehicle.configuration` - the stick model on the launcher or in flight;
 * :mod:`loads.vehicle.longitudinal` - the longitudinal spring-mass analog;
@@ -12,9 +14,20 @@ handed to every analysis.
 
 from __future__ import annotations
 
-from importlib import resources
+from importlib import import_module, resources
 from pathlib import Path
 
+from loads.vehicle import builder
+from loads.vehicle.builder import (
+    joint_stiffness,
+    moved_mass,
+    scaled_stiffness,
+    to_files,
+    with_fill,
+    with_joint,
+    with_mass,
+    without_mass,
+)
 from loads.vehicle.configuration import Configuration, configuration
 from loads.vehicle.control import Actuator, ControlSystem
 from loads.vehicle.examples import EXAMPLES, example_path
@@ -36,6 +49,11 @@ from loads.vehicle.model import (
 )
 from loads.vehicle.reader import load_vehicle, read_station_table
 
+# typing.get_type_hints resolves a signature's names in its module's globals: the
+# configuration module names the Vehicle for type checkers only (the model imports it).
+# (the package's name "configuration" is the function, hence import_module)
+vars(import_module("loads.vehicle.configuration")).setdefault("Vehicle", Vehicle)
+
 __all__ = [
     "Actuator",
     "Configuration",
@@ -53,13 +71,22 @@ __all__ = [
     "Tank",
     "TrajectoryInput",
     "Vehicle",
+    "builder",
     "configuration",
     "default_vehicle",
     "default_vehicle_path",
+    "joint_stiffness",
     "launcher_of",
     "load_vehicle",
+    "moved_mass",
     "read_station_table",
+    "scaled_stiffness",
+    "to_files",
     "vehicle_from",
+    "with_fill",
+    "with_joint",
+    "with_mass",
+    "without_mass",
 ]
 
 

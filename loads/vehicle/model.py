@@ -714,6 +714,59 @@ class Vehicle:
         raise InputError("flight condition", name, "is not one of the vehicle's: "
                          + ", ".join(repr(c.name) for c in self.flight_conditions))
 
+    # --- variants and files (loads.vehicle.builder; imported when called: it imports
+    # this module) -------------------------------------------------------------------
+
+    def with_mass(self, name: str, x: float, mass: float, inertia: float = 0.0) -> Vehicle:
+        """This vehicle with a point mass added to it, so that every configuration
+        (its ``a_x = T / m``, slosh springs, launcher weight) carries the mass; see
+        :func:`loads.vehicle.builder.with_mass`."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.with_mass(self, name, x, mass, inertia)
+
+    def moved_mass(self, name: str, x: float) -> Vehicle:
+        """This vehicle with its point mass ``name`` at station ``x``
+        (:func:`loads.vehicle.builder.moved_mass`)."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.moved_mass(self, name, x)
+
+    def without_mass(self, name: str) -> Vehicle:
+        """This vehicle without its point mass ``name``
+        (:func:`loads.vehicle.builder.without_mass`)."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.without_mass(self, name)
+
+    def scaled_stiffness(self, factor: float,
+                         region: tuple[float, float] | None = None) -> Vehicle:
+        """This vehicle with EI, KAG, EA of its bays (those whose midpoint lies in
+        ``region``) times ``factor`` (:func:`loads.vehicle.builder.scaled_stiffness`)."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.scaled_stiffness(self, factor, region)
+
+    def with_fill(self, tank_name: str, fraction: float) -> Vehicle:
+        """This vehicle with the tank ``tank_name`` loaded to ``fraction`` (0 to 1) of
+        its capacity (:func:`loads.vehicle.builder.with_fill`)."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.with_fill(self, tank_name, fraction)
+
+    def with_joint(self, name: str, x: float, stiffness: float) -> Vehicle:
+        """This vehicle with a rotational joint added at station ``x``
+        (:func:`loads.vehicle.builder.with_joint`)."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.with_joint(self, name, x, stiffness)
+
+    def joint_stiffness(self, name: str, stiffness: float) -> Vehicle:
+        """This vehicle with its joint ``name`` of rotational ``stiffness``
+        (:func:`loads.vehicle.builder.joint_stiffness`)."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.joint_stiffness(self, name, stiffness)
+
+    def to_files(self, folder: str | Path, name: str | None = None) -> Path:
+        """Write this vehicle as a TOML + station CSV pair in ``folder`` that reads back
+        equal; returns the TOML's path (:func:`loads.vehicle.builder.to_files`)."""
+        from loads.vehicle import builder  # noqa: PLC0415 - it imports this module
+        return builder.to_files(self, folder, name)
+
     # --- identity ------------------------------------------------------------------
 
     def as_dict(self) -> dict[str, Any]:
