@@ -292,7 +292,14 @@ def test_two_shoe_release_matches_a_direct_integration_of_the_model(zeta):
     ref = _direct_release(model, ld, r.start.displacement, r.loads.t, zeta)
     peak = np.abs(ref).max()
     base = node_section(st.element_x, X_AFT, "fwd")
-    assert r.peak_moment[-1][base] == pytest.approx(np.abs(ref[base]).max(), abs=1e-7 * peak)
+    # the reported peak is the true one, between samples: the direct solution's dense
+    # output 64x finer around it reaches it (the samples alone miss it by 3e-5)
+    tp = float(r.peak_moment_time[-1][base])
+    fine = np.linspace(max(tp - 5e-4, 0.0), min(tp + 5e-4, r.loads.t[-1]), 129)
+    t_all = np.union1d(r.loads.t, fine)
+    dense = _direct_release(model, ld, r.start.displacement, t_all, zeta)[base]
+    near = dense[np.isin(t_all, fine)]
+    assert r.peak_moment[-1][base] == pytest.approx(np.abs(near).max(), abs=1e-7 * peak)
     mid = node_section(st.element_x, 5.0)
     assert np.abs(r.loads.moment[mid] - ref[mid]).max() <= 1e-7 * peak
     assert np.abs(r.loads.moment - ref).max() <= 1e-7 * peak

@@ -84,7 +84,8 @@ class FlightResult:
         g, r = self.gust, self.random
         if g is None or r is None:
             return []
-        return [GustPeakRow(float(g.element_x[e, 0]), float(np.abs(g.moment[e, 0]).max()),
+        total = g.peak_moment()   # true peaks between samples; the parts: sampled
+        return [GustPeakRow(float(g.element_x[e, 0]), float(total[e, 0]),
                             float(np.abs(g.moment_static[e, 0]).max()),
                             float(np.abs(g.moment_dynamic[e, 0]).max()),
                             float(r.rms_moment[e, 0])) for e in range(g.element_x.shape[0])]

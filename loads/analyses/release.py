@@ -40,6 +40,13 @@ not a state-space ``expm`` of the whole model: the loads keep the mode-accelerat
 recovery and the per-mode-count convergence of the simultaneous release, and with every
 mode kept they are the exact solution (checked against ``solve_ivp`` in the tests).
 
+Peaks: the reported peak moment and shear of every section are the true peaks of that
+exact solution, between the samples included (:mod:`fem.peaks`: the modal state is
+exact at every time and the loads are linear in it and in the drag), with the time of
+each; a release between two samples is exact too (each phase is searched on a grid of
+its own from its release time). The largest sample would miss a crest by up to
+``1 - cos(pi / 20)`` = 1.2 % of the highest mode's share at the default step.
+
 Modelling choices (after the seed): the axial load is dropped after release (seed:
 "the axial load P does not affect the bending dynamics"), so the free-free modes are
 those of the launcher model without supports and without axial load; before release the
@@ -66,6 +73,7 @@ from beams.model import StickModel
 from beams.modes import Modes
 from fem import CoarseStepWarning, checks
 from fem.errors import InputError, ModelError
+from fem.peaks import Extremes, FirstOrderHold, HeldHistory, OutputMap, combine
 from loads.analyses.ground_wind import (
     GroundWindLoads,
     air_density,
@@ -77,12 +85,14 @@ from loads.frames import to_frame
 from loads.options import GroundWindOptions, ReleaseOptions, WindOptions, merged
 from loads.response.recovery import (
     LoadCase,
+    LoadPiece,
     ModalSystem,
     TransientLoads,
-    acceleration_terms,
+    held_history,
     integrate,
+    load_maps,
     modal_system,
-    pseudostatic,
+    recover,
 )
 from loads.units import UnitSystem
 from loads.vehicle import Vehicle
@@ -191,7 +201,9 @@ class ReleaseResponse:
         moment from the first N of those modes (seed Fig. 19's curves)
     peak_moment, peak_shear : (n_elastic, n_elements, 2) largest |M|, |V| over the
         transient with the first N elastic modes (of every phase on a rail; seed
-        Fig. 20), mode acceleration
+        Fig. 20), mode acceleration: the true peaks of the exact solution, between the
+        samples included (:mod:`fem.peaks`)
+    peak_moment_time, peak_shear_time : (n_elastic, n_elements, 2) when each occurs (s)
     loads : the full transient with every elastic mode
     """
 
@@ -201,6 +213,8 @@ class ReleaseResponse:
     expansion_moment: np.ndarray
     peak_moment: np.ndarray
     peak_shear: np.ndarray
+    peak_moment_time: np.ndarray
+    peak_shear_time: np.ndarray
     loads: TransientLoads
 
 
@@ -623,25 +637,35 @@ def release_response(system: ModalSystem, case: LoadCase, start: ReleaseStart,
     # The default dt resolves the highest mode kept; a coarser user dt is reported by
     # the solver's CoarseStepWarning.
     hist = integrate(system, case, zeta, q0=a)
-    m_n, v_n = md.moment[:, :, el], md.shear[:, :, el]
-    c = acceleration_terms(system, hist)                    # (n, T)
-    m_s, v_s = pseudostatic(system, case)                   # (n_el, 2, T) each
-    # Running sums over modes: the loads with the first N modes, N = 1..n (one
-    # (n_elements, 2, T) array at a time instead of all N at once).
-    mom, she = m_s.copy(), v_s.copy()
-    peak_m = np.empty((c.shape[0],) + mom.shape[:2])
-    peak_v = np.empty_like(peak_m)
-    for k in range(c.shape[0]):
-        mom -= m_n[:, :, k, None] * c[k]
-        she -= v_n[:, :, k, None] * c[k]
-        peak_m[k], peak_v[k] = np.abs(mom).max(axis=-1), np.abs(she).max(axis=-1)
-    expansion = np.cumsum(m_n * a, axis=2).transpose(2, 0, 1)
-    loads = TransientLoads(t=hist.t, element_x=md.element_x, moment=mom,
-                           shear=she, method="mode_acceleration",
-                           n_modes=int(a.size))
+    held = held_history(system, case, hist)
+    # The loads with the first N modes, N = 1..n, moment and shear: one output map
+    # each, the true peaks of all of them at once (the exact solution between samples,
+    # not the largest sample).
+    maps = [load_maps(system, k) for k in range(1, a.size + 1)]
+    peak_m, peak_v = _moment_and_shear(held, _stacked([m for m, _ in maps]),
+                                       _stacked([v for _, v in maps]))
+    expansion = np.cumsum(md.moment[:, :, el] * a, axis=2).transpose(2, 0, 1)
+    loads = recover(system, case, hist)
     return ReleaseResponse(start=start, zeta=zeta, coefficients=a,
-                           expansion_moment=expansion, peak_moment=peak_m,
-                           peak_shear=peak_v, loads=loads)
+                           expansion_moment=expansion, peak_moment=peak_m.peak,
+                           peak_shear=peak_v.peak, peak_moment_time=peak_m.time_of_peak,
+                           peak_shear_time=peak_v.time_of_peak, loads=loads)
+
+
+def _stacked(maps: list[OutputMap]) -> OutputMap:
+    """One output map of the outputs of ``maps`` (a new leading axis)."""
+    return OutputMap(np.stack([m.C for m in maps]),
+                     np.stack([np.zeros(m.C.shape[:-1] + (0,)) if m.D is None else m.D
+                               for m in maps]))
+
+
+def _moment_and_shear(history: HeldHistory, moment: OutputMap,
+                      shear: OutputMap) -> tuple[Extremes, Extremes]:
+    """True extremes of the moment and of the shear, in one search of both."""
+    both = history.extremes(_stacked([moment, shear]))
+    m, v = (Extremes(both.maximum[i], both.minimum[i], both.time_of_maximum[i],
+                     both.time_of_minimum[i]) for i in (0, 1))
+    return m, v
 
 
 def phased_response(phases: tuple[ReleasePhase, ...], case: LoadCase, start: ReleaseStart,
@@ -661,13 +685,16 @@ def phased_response(phases: tuple[ReleasePhase, ...], case: LoadCase, start: Rel
     n = phases[-1].system.modes.n - 2   # free-free elastic modes kept
     t = case.t
     _warn_coarse(phases, case.dt)
-    peak_m = np.empty((n,) + md0.moment.shape[:2])
-    peak_v = np.empty_like(peak_m)
+    peak_m: list[Extremes] = []
+    peak_v: list[Extremes] = []
     # The hand-over between phases depends on the modes kept, so each mode count is a
     # run of its own (n runs of a few closed-form evaluations: cheap beside the modes).
     for k in range(1, n + 1):
-        mom, she = _phased_loads(phases, start.displacement, float(g[0, 0]), zeta, k, t)
-        peak_m[k - 1], peak_v[k - 1] = np.abs(mom).max(axis=-1), np.abs(she).max(axis=-1)
+        mom, she, pieces = _phased_loads(phases, start.displacement, float(g[0, 0]), zeta,
+                                         k, t)
+        parts = [_moment_and_shear(p.history, p.moment, p.shear) for p in pieces]
+        peak_m.append(combine([m for m, _ in parts]))
+        peak_v.append(combine([v for _, v in parts]))
     el0 = first.elastic
     a = md0.left_vectors[:, el0].T @ (first.assembled.mass @ start.displacement)
     # N free-free modes go with N + 2 - n_rigid modes of a held phase (see
@@ -675,42 +702,75 @@ def phased_response(phases: tuple[ReleasePhase, ...], case: LoadCase, start: Rel
     expansion = np.cumsum(md0.moment[:, :, el0] * a, axis=2).transpose(2, 0, 1)
     expansion = expansion[2 - md0.n_rigid:]
     loads = TransientLoads(t=t, element_x=md0.element_x, moment=mom, shear=she,
-                           method="mode_acceleration", n_modes=n)
+                           method="mode_acceleration", n_modes=n, exact=pieces)
     return ReleaseResponse(start=start, zeta=zeta, coefficients=a,
-                           expansion_moment=expansion, peak_moment=peak_m,
-                           peak_shear=peak_v, loads=loads)
+                           expansion_moment=expansion,
+                           peak_moment=np.stack([e.peak for e in peak_m]),
+                           peak_shear=np.stack([e.peak for e in peak_v]),
+                           peak_moment_time=np.stack([e.time_of_peak for e in peak_m]),
+                           peak_shear_time=np.stack([e.time_of_peak for e in peak_v]),
+                           loads=loads)
 
 
 def _phased_loads(phases: tuple[ReleasePhase, ...], x0: np.ndarray, g: float, zeta: float,
-                  n: int, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                  n: int, t: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, tuple[LoadPiece, ...]]:
     """Moment and shear (n_elements, 2, n_t) at times ``t`` with the first ``n + 2``
     modes of every phase (rigid-body modes included: ``n`` elastic ones when free-free),
-    from rest at ``x0``, the load pattern times ``g`` acting."""
+    from rest at ``x0``, the load pattern times ``g`` acting; and the loads of each phase
+    between ``t[0]`` and ``t[-1]`` at every time (:class:`LoadPiece`, on a grid of the
+    phase's own from its start, so that a release between two samples is exact too)."""
     md0 = phases[0].system.modes
     mom = np.empty(md0.moment.shape[:2] + t.shape)
     she = np.empty_like(mom)
+    pieces = []
     x, v = x0, np.zeros_like(x0)
     for ph in phases:
         sys = ph.system
         md = sys.modes
         el = slice(md.n_rigid, 2 + n)
         w, Y, mass = md.omega[el], md.left_vectors[:, el], sys.assembled.mass
-        p = g * sys.modal_force[el, 0]
+        f = sys.modal_force[el, 0]
+        p = g * f
         q0, v0 = Y.T @ (mass @ x), Y.T @ (mass @ v)
         inside = (t >= ph.start) & (t < ph.end)
         q, _ = modal_free_response(w, zeta, p, q0, v0, t[inside] - ph.start)
         m_n, v_n = md.moment[:, :, el], md.shear[:, :, el]
         # mode acceleration: (q'' + 2 zeta w q') / w^2 = Q / w^2 - q
-        mom[:, :, inside] = (g * sys.static_moment[:, :, 0] - m_n @ (p / w**2))[..., None] \
-            + m_n @ q
-        she[:, :, inside] = (g * sys.static_shear[:, :, 0] - v_n @ (p / w**2))[..., None] \
-            + v_n @ q
+        m_s = sys.static_moment[:, :, 0] - m_n @ (f / w**2)
+        v_s = sys.static_shear[:, :, 0] - v_n @ (f / w**2)
+        mom[:, :, inside] = g * m_s[..., None] + m_n @ q
+        she[:, :, inside] = g * v_s[..., None] + v_n @ q
+        if ph.start < t[-1]:
+            pieces.append(_phase_piece(w, zeta, f, g, q0, v0, (m_n, m_s), (v_n, v_s),
+                                       ph.start, min(ph.end, float(t[-1])), float(t[1] - t[0])))
         if np.isfinite(ph.end):
             qe, ve = modal_free_response(w, zeta, p, q0, v0, np.array([ph.end - ph.start]))
             phi = md.vectors[:, el]
             x = g * (ph.static_displacement - phi @ (p / w**2)) + phi @ qe[:, 0]
             v = phi @ ve[:, 0]
-    return mom, she
+    return mom, she, tuple(pieces)
+
+
+def _phase_piece(w: np.ndarray, zeta: float, f: np.ndarray, g: float, q0: np.ndarray,
+                 v0: np.ndarray, moment: tuple[np.ndarray, np.ndarray],
+                 shear: tuple[np.ndarray, np.ndarray], start: float, end: float,
+                 dt: float) -> LoadPiece:
+    """The loads of one phase on ``[start, end]`` at every time: its modes' closed-form
+    state on equal steps of at most ``dt`` from ``start``, the constant load ``g`` the
+    input; ``moment`` and ``shear``: the modal loads and the static part per unit ``g``
+    (``M = m_n q + g M_s'``)."""
+    steps = max(1, int(np.ceil((end - start) / dt * (1 - 1e-12))))
+    h = (end - start) / steps
+    q, qd = modal_free_response(w, zeta, g * f, q0, v0, h * np.arange(steps + 1))
+    held = FirstOrderHold.modal(w, np.full(w.size, zeta), f[:, None], h)
+    hist = HeldHistory(held, np.vstack([q, qd]), np.full((1, steps + 1), g), start)
+
+    def output(modal: np.ndarray, static: np.ndarray) -> OutputMap:
+        return OutputMap(np.concatenate([modal, np.zeros_like(modal)], axis=-1),
+                         static[..., None])
+
+    return LoadPiece(hist, output(*moment), output(*shear))
 
 
 def modal_free_response(omega: np.ndarray, zeta: float, force: np.ndarray, q0: np.ndarray,

@@ -20,11 +20,21 @@ rounded up to a whole number of samples in the pulse. Checked before the record 
 - a given rate with fewer than 10 samples per cycle at the top spectrum frequency warns
   (:class:`~loads.response.shock_spectra.UndersampledWarning`, a ``UserWarning``)
   naming the rate that is enough;
-- the exact modal history runs at the record's rate (at least 100 samples per period
-  of the highest mode) over the pulse and three periods of the first mode: a rate that
-  would make it larger than :data:`MAX_HISTORY_VALUES` is refused (a 1e-6 s pulse
-  resolved by 20 samples needs 2e7 samples/s: 1e9 values on a 0.5 Hz first mode), and
-  the message gives the shortest pulse or the highest rate that fits.
+- the exact modal history runs at the record's rate over the pulse and three periods of
+  the first mode (its size is bounded as if at 100 samples per period of the highest
+  mode, the rate of :func:`loads.response.shock_bounds.exact_peaks`): a rate that would
+  make it larger than :data:`MAX_HISTORY_VALUES` is refused (a 1e-6 s pulse resolved by
+  20 samples needs 2e7 samples/s: 1e9 values on a 0.5 Hz first mode), and the message
+  gives the shortest pulse or the highest rate that fits.
+
+The exact peaks
+---------------
+The modal history ``M(x, t) = sum m_n(x) q_n(t)`` is exact between samples for the
+piecewise-linear record, and so is the free vibration after it (zero input from the
+last sample on, as the spectra's residual reads it). :func:`exact_peaks` reports its true
+peaks between samples (:mod:`fem.peaks`), not the largest of 100 samples per period
+(which misses a crest by up to ``1 - cos(pi / 100)`` = 5e-4): the bounds' conservatism
+is measured against the exact peak.
 
 Errors and warnings name the option as the user sets it (``--sample-rate`` on
 ``shock``, ``--shock-sample-rate`` on ``report``, ``sample_rate`` in
@@ -44,6 +54,8 @@ import numpy as np
 
 from beams.modes import Modes
 from fem.errors import InputError
+from fem.peaks import FirstOrderHold, HeldHistory, OutputMap, combine
+from fem.transient import ModalTransient
 from loads.environment.ground_shock import GroundRecord, pulse, pulse_steps
 from loads.frames import to_frame
 from loads.options import ShockOptions, merged
@@ -54,9 +66,11 @@ from loads.response.shock_bounds import (
     ExactPeaks,
     ShockBounds,
     base_participation,
-    conservatism,
     first_ring_down,
     history_rate,
+    ratios_to_exact,
+    shock_bounds,
+    z_ring,
 )
 from loads.units import UnitSystem
 from loads.vehicle import Configuration, Vehicle
@@ -224,11 +238,79 @@ def shock_analysis(vehicle: Vehicle, options: ShockOptions | None = None,
         rec = _band_limited(rec, f_top)
     with warnings.catch_warnings():  # warned above, once, in the options' names
         warnings.simplefilter("ignore", shock_spectra.UndersampledWarning)
-        summary, bounds, exact = conservatism(modes, gamma, rec, opts.zeta)
+        bounds = shock_bounds(modes, gamma, rec.acceleration, rec.sample_rate, opts.zeta)
+        exact = exact_peaks(modes, gamma, rec, opts.zeta, bounds)
+        summary = ratios_to_exact(modes, rec, bounds, exact)
         spec = {k: shock_spectra.srs(rec.acceleration, rec.sample_rate, f, zeta=opts.zeta,
                                      kind=k) for k in shock_spectra.KINDS}
     return ShockResult(vehicle.name, vehicle.units, opts, cfg, modes, rec, bounds, exact,
                        summary, spec, notes)
+
+
+# --- the exact history ---------------------------------------------------------------
+
+
+def exact_peaks(modes: Modes, gamma: np.ndarray, rec: GroundRecord, zeta: float,
+                bounds: ShockBounds) -> ExactPeaks:
+    """True peaks (between samples) of the exact modal history of ``rec`` and of the
+    free vibration after it (module docstring), the relative deflection and the moment
+    ``sum m_n q_n`` (mode displacement, as :mod:`loads.response.shock_bounds` recovers
+    it), with the time of each moment peak.
+
+    The ring-down lasts :func:`~loads.response.shock_bounds.first_ring_down`, doubled
+    until it cannot beat the peak found (the criterion of
+    :func:`~loads.response.shock_bounds.conservatism`: mode ``n``'s amplitude after the
+    record is at most its residual peak over ``e^{-pi zeta / sqrt(1 - zeta^2)}`` and
+    decays like ``e^{-zeta w_n t}``).
+    """
+    h = 1.0 / rec.sample_rate
+    z = np.full(modes.n, float(zeta))
+    g = np.asarray(gamma, float)
+    a = np.asarray(rec.acceleration, float)
+    res = ModalTransient(modes.omega, z, h).solve(-g[:, None] * a[None, :])
+    during = HeldHistory(FirstOrderHold.modal(modes.omega, z, -g[:, None], h),
+                         np.vstack([res.q, res.qd]), a[None, :])
+    moment, deflection = (OutputMap(np.concatenate([r, np.zeros_like(r)], axis=-1))
+                          for r in (modes.moment, modes.deflection))
+    t_end = (a.size - 1) * h
+    free = _FreeVibration(modes.omega, z, res.q[:, -1], res.qd[:, -1], t_end, h)
+    crest = np.abs(bounds.modal_moment) * np.exp(np.pi * z_ring(zeta))
+    m_during = during.extremes(moment)
+    ring = first_ring_down(modes)
+    while True:
+        after = free.history(ring)
+        m_all = combine([m_during, after.extremes(moment)])
+        peak = m_all.peak
+        tail = np.sum(crest * np.exp(-zeta * modes.omega * ring), axis=-1)
+        if np.all(tail < peak + 1e-12 * peak.max()) or ring > 1e3:
+            break
+        ring *= 2.0
+    d_all = combine([during.extremes(deflection), after.extremes(deflection)])
+    return ExactPeaks(deflection=d_all.peak, moment=peak, time_of_moment=m_all.time_of_peak,
+                      sample_rate=float(rec.sample_rate))
+
+
+@dataclass(frozen=True)
+class _FreeVibration:
+    """The modes ringing down from ``q0``, ``v0`` at ``t0`` with no input, sampled at
+    the record's step ``h`` (exact at any step; the record's keeps the screening of the
+    peaks as tight as during the record)."""
+
+    omega: np.ndarray
+    zeta: np.ndarray
+    q0: np.ndarray
+    v0: np.ndarray
+    t0: float
+    h: float
+
+    def history(self, duration: float) -> HeldHistory:
+        n = self.omega.size
+        steps = max(1, int(np.ceil(duration / self.h)))
+        res = ModalTransient(self.omega, self.zeta, self.h).solve(
+            np.zeros((n, steps + 1)), self.q0, self.v0)
+        held = FirstOrderHold.modal(self.omega, self.zeta, np.zeros((n, 0)), self.h)
+        return HeldHistory(held, np.vstack([res.q, res.qd]), np.zeros((0, steps + 1)),
+                           self.t0)
 
 
 # --- checks and notes ----------------------------------------------------------------

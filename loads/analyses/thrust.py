@@ -11,7 +11,11 @@ Cases (thrust builds up as a raised cosine over the vehicle's rise time):
   here against an independent modal solution of exactly that problem.
 
 Loads are the maximum compressive (and tensile) axial loads in every spring after
-release (post-launch), including the static weight preload and the dashpot forces.
+release (post-launch), including the static weight preload and the dashpot forces: with
+``method="peaks"`` (the default) the exact extrema between the output samples
+(:class:`spring_mass.transient.SpringPeaks`), and so is the modal step reference of case D
+(:func:`step_modal`, :mod:`fem.peaks`); ``method="sampled"`` reads the cases' maxima on
+the samples (the method before issue 13).
 """
 
 from __future__ import annotations
@@ -21,15 +25,18 @@ from typing import Any
 
 import numpy as np
 
+from fem.peaks import Extremes, FirstOrderHold, HeldHistory, OutputMap
+from fem.transient import ModalTransient
 from loads.frames import to_frame
 from loads.options import ThrustOptions, merged
 from loads.units import UnitSystem
 from loads.vehicle import Vehicle
 from loads.vehicle.longitudinal import LongitudinalModel, longitudinal_model
 from spring_mass.chain import Chain
-from spring_mass.modal import held_static_loads, step_response_loads
+from spring_mass.damping import complex_damping
+from spring_mass.modal import held_static_loads
 from spring_mass.thrust import Release
-from spring_mass.transient import Transient, release_from_hold, resolving_step, simulate
+from spring_mass.transient import Transient, peak_step, release_from_hold, simulate
 
 
 @dataclass(frozen=True)
@@ -163,8 +170,9 @@ def release_cases(model: LongitudinalModel, options: ThrustOptions | None = None
         comp, tens = _post_release_extremes(tr)
         cases.append(ReleaseCase(name, text, tr, comp, tens))
     exact = release_from_hold(damped.chain, full, post, dt, method=method)
-    # The modal reference reads its maxima on samples: at the fine step either way.
-    dt_modal = resolving_step(damped.chain) if dt is None else dt
+    # The modal reference's peaks are exact between samples at any step: the coarse
+    # output step of method "peaks" is enough (it only sets how many steps are screened).
+    dt_modal = peak_step(damped.chain) if dt is None else dt
     return ReleaseStudy(damped, tuple(cases), _post_release_extremes(exact)[0],
                         step_modal(damped.chain, full, dt_modal, post), units, opts)
 
@@ -191,7 +199,37 @@ def step_modal(chain: Chain, thrust: float, dt: float, duration: float) -> np.nd
     """Max compression of every spring when a free-free missile, prestressed by full
     thrust on the hold-down, is released: the held static loads plus the response to a
     step ``T - W`` at the base, by modal superposition with the complex-mode damping
-    ratios and no damping coupling (the seed's modal solution)."""
+    ratios and no damping coupling (the seed's modal solution); the true largest value
+    over ``[0, duration]``, between the samples ``dt`` apart included
+    (:func:`step_response_extremes`)."""
     static = held_static_loads(chain, thrust)
-    dynamic = step_response_loads(chain, thrust - chain.weight, dt, duration)
-    return np.max(static[None, :] + dynamic, axis=0)
+    return static + step_response_extremes(chain, thrust - chain.weight, dt,
+                                           duration).maximum
+
+
+def step_response_extremes(chain: Chain, step: float, dt: float,
+                           duration: float) -> Extremes:
+    """Extremes (n_springs,) of the dynamic spring compressions of
+    :func:`spring_mass.modal.step_response_loads` (a step force ``step`` pulling the free
+    missile's base forward from ``t = 0``, dashpots in parallel included), at every time
+    of ``[0, duration]``, not only at the samples.
+
+    The modal solution (:class:`fem.transient.ModalTransient`, the force constant) is
+    exact between samples, and a spring load ``k (x_f - x_a) + c (v_f - v_a)`` is linear
+    in the modal state ``[q, q']`` through the mode shapes: :mod:`fem.peaks` finds its
+    crests between samples."""
+    modes = chain.modes("free")
+    zeta = complex_damping(chain, "free")
+    phi = modes.shapes
+    omega = np.where(np.arange(chain.n) < modes.n_rigid, 0.0, modes.omega)
+    force = np.zeros(chain.n)
+    force[chain.base] = -step
+    modal = phi.T @ force
+    n_steps = int(round(duration / dt)) + 1
+    res = ModalTransient(omega, zeta, dt).solve(np.repeat(modal[:, None], n_steps, axis=1))
+    held = HeldHistory(FirstOrderHold.modal(omega, zeta, modal[:, None], dt),
+                       np.vstack([res.q, res.qd]), np.ones((1, n_steps)))
+    eye = np.eye(chain.n)
+    stiff = chain.spring_compression(eye).T                       # (n_springs, n_nodes)
+    damp = chain.spring_compression(np.zeros_like(eye), eye).T
+    return held.extremes(OutputMap(np.hstack([stiff @ phi, damp @ phi])))

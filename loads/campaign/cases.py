@@ -175,7 +175,7 @@ def gust_case(vehicle: Vehicle, options: Options) -> CaseOutput:
     if g is None:
         raise ModelError(f"gust case: {res.skipped}")
     x = vehicle.configuration("flight", res.model.condition.time).model.stations
-    peak = _at(g.element_x, np.abs(g.moment).max(axis=-1), x)
+    peak = _at(g.element_x, g.peak_moment(), x)   # true peaks between samples
     return CaseOutput(
         (_station("gust_peak_moment", "moment", x, peak),),
         (Scalar("peak_alpha_T_deg", None, float(np.degrees(np.abs(g.alpha_T).max()))),

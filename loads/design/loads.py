@@ -416,43 +416,38 @@ def thrust_axial(study: Any, vehicle: Vehicle) -> Axial:
 
 def transient_peaks(runs: list[tuple[str, Any]], time_consistent: bool
                     ) -> tuple[Sections, Sections | None]:
-    """The largest ``|M|`` (and ``|V|``) over the transients ``runs`` (label, history
-    with ``t``, ``element_x``, ``moment`` and optionally ``shear`` (n_el, 2, n_t)), with
-    the run and time of each. ``time_consistent``: the shear at the instant of the peak
-    moment, not its own peak."""
+    """The largest ``|M|`` (and ``|V|``) over the transients ``runs`` (label, history with
+    ``element_x`` and ``moment_extremes()``, and ``shear_extremes()`` and
+    ``section_loads_at(times)`` where it has shears), with the run and time of each: the
+    true peaks between samples (:mod:`fem.peaks`). ``time_consistent``: the shear at the
+    instant of the peak moment, not its own peak."""
     ex = runs[0][1].element_x
     best_m = np.full(ex.shape, -1.0)
     best_v = np.full(ex.shape, -1.0)
     when_m = np.full(ex.shape, "", dtype=object)
     when_v = np.full(ex.shape, "", dtype=object)
-    has_shear = all(getattr(h, "shear", None) is not None for _, h in runs)
+    has_shear = all(hasattr(h, "shear_extremes") for _, h in runs)
     for label, h in runs:
         if h.element_x.shape != ex.shape or not np.allclose(h.element_x, ex):
             raise ModelError(f"transient '{label}' is on another mesh")
-        pk, tk = peak_and_time(h.t, h.moment)
+        m = h.moment_extremes()
+        pk, tk = m.peak, m.time_of_peak
         better = pk > best_m
         best_m[better] = pk[better]
         when_m[better] = [f"t = {t:.4g} s, {label}" for t in tk[better]]
-        if has_shear:
-            if time_consistent:
-                k = np.argmax(np.abs(h.moment), axis=-1)
-                vk = np.abs(np.take_along_axis(h.shear, k[..., None], -1)[..., 0])
-                best_v[better] = vk[better]
-                when_v[better] = when_m[better]
-            else:
-                pv, tv = peak_and_time(h.t, h.shear)
-                bv = pv > best_v
-                best_v[bv] = pv[bv]
-                when_v[bv] = [f"t = {t:.4g} s, {label}" for t in tv[bv]]
-    m = Sections(ex, best_m, when_m)
-    return m, (Sections(ex, best_v, when_v) if has_shear else None)
-
-
-def peak_and_time(t: np.ndarray, history: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Largest ``|history|`` over the last axis and its time."""
-    k = np.argmax(np.abs(history), axis=-1)
-    pk = np.abs(np.take_along_axis(history, k[..., None], -1)[..., 0])
-    return pk, np.asarray(t)[k]
+        if not has_shear:
+            continue
+        if time_consistent:
+            _, v_at = h.section_loads_at(tk)
+            best_v[better] = np.abs(v_at)[better]
+            when_v[better] = when_m[better]
+        else:
+            v = h.shear_extremes()
+            bv = v.peak > best_v
+            best_v[bv] = v.peak[bv]
+            when_v[bv] = [f"t = {t:.4g} s, {label}" for t in v.time_of_peak[bv]]
+    m_sec = Sections(ex, best_m, when_m)
+    return m_sec, (Sections(ex, best_v, when_v) if has_shear else None)
 
 
 # --- onto the design stations -----------------------------------------------------------

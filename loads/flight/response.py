@@ -32,10 +32,19 @@ at ``t_g / 2`` and back to zero at ``t_g``; ``t_g = L_g / V_0`` for gust length 
 (twice the gradient distance). Time responses use python-control's
 :func:`control.forced_response` (exact for inputs linear between samples).
 
+Peaks: the moment ``M_T`` is a linear output ``C_M x + D_M alpha_g`` of the closed-loop
+state (``M_R`` and ``M_F`` are linear in the plant's outputs, which are ``C x + D u``;
+the map is read off :func:`_assemble` applied to unit outputs), and the state is exact
+between samples for the piecewise-linear gust: :meth:`GustTimeResponse.peak_moment` is
+the true peak of the continuous moment (:mod:`fem.peaks`), with its time, not the
+largest sample.
+
 Time grid from the model (:func:`gust_grid`): the output step ``dt`` is 1/20 of the
 shorter of the shortest period kept (highest elastic mode) and the gust time ``t_g``, so
-that the highest mode's peaks are sampled within ``1 - cos(pi/20)`` = 1.2 % and the gust
-by 20 points; the duration is ``t_g`` plus one period ``2 pi / Im s`` of the slowest
+that the histories show the highest mode's oscillation (sampled crests within
+``1 - cos(pi/20)`` = 1.2 %; the peaks are found between samples) and the gust by 20
+points, the gust's own piecewise-linear reading being within ``1 - cos(pi/20)`` of the
+smooth shape; the duration is ``t_g`` plus one period ``2 pi / Im s`` of the slowest
 oscillatory pole of the system integrated (the attitude loop, or the weathercock pair):
 the first overshoot after the gust comes within half of it.
 
@@ -47,7 +56,7 @@ Random gusts: ``E[M^2] = int |H_M(i w)|^2 P_alpha(w) dw`` with the closed-loop t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import control as ct
 import numpy as np
@@ -56,6 +65,8 @@ from scipy.integrate import solve_ivp
 from beams.conventions import node_section
 from fem import checks
 from fem.errors import InputError, ModelError
+from fem.peaks import Extremes, FirstOrderHold, HeldHistory, OutputMap, sampled_extremes
+from fem.transient import uniform_step
 from loads.environment.gusts import discrete_gust
 from loads.environment.spectra import GustSpectrum
 from loads.flight.actuator import RateDamping
@@ -79,6 +90,9 @@ class GustTimeResponse:
     moment (M_T = M_R + M_F), moment_displacement (eq 25) : (n_el, 2, n_t) N m.
     histories : (4, n_t) the pattern histories ``[alpha_T, F_g, -m_e l delta'',
     -J_e delta'']`` ((2, n_t), ``[alpha_T, F_g]``, open loop).
+    exact, moment_map : the linear system's solution at every time (state and gust
+    input) and ``M_T`` as its output (leading shape (n_el, 2)); None for a response
+    without one (the nonlinear limit cycle), whose peaks are then the samples'.
     """
 
     t: np.ndarray
@@ -98,6 +112,8 @@ class GustTimeResponse:
     moment: np.ndarray
     moment_displacement: np.ndarray
     histories: np.ndarray
+    exact: HeldHistory | None = None
+    moment_map: OutputMap | None = None
 
     def at(self, station: float, what: str = "moment") -> np.ndarray:
         """History at the section just aft of node ``station`` of ``moment``,
@@ -107,9 +123,16 @@ class GustTimeResponse:
         e, end = node_section(self.element_x, station)
         return getattr(self, what)[e, end]
 
+    def moment_extremes(self) -> Extremes:
+        """(n_el, 2) largest and smallest ``M_T`` over the response and when: between
+        samples, exactly, when the response has its linear system (``exact``)."""
+        if self.exact is None or self.moment_map is None:
+            return sampled_extremes(self.moment, self.t)
+        return self.exact.extremes(self.moment_map)
+
     def peak_moment(self) -> np.ndarray:
-        """(n_el, 2) largest ``|M_T|`` over time."""
-        return np.abs(self.moment).max(axis=-1)
+        """(n_el, 2) largest ``|M_T|`` over time, the true peak (:meth:`moment_extremes`)."""
+        return self.moment_extremes().peak
 
 
 #: Output step: this fraction of the shorter of the shortest period kept and the gust
@@ -182,7 +205,23 @@ def response_to(model: FlightModel, t: np.ndarray, alpha_g: np.ndarray) -> GustT
     U = np.zeros((len(sys.input_labels), t.size))
     U[0] = alpha_g
     res = ct.forced_response(sys, T=t, U=U)
-    return _assemble(model, t, alpha_g, np.asarray(res.outputs), list(sys.output_labels))
+    labels = list(sys.output_labels)
+    out = _assemble(model, t, alpha_g, np.asarray(res.outputs), labels)
+    # the gust is the only input that is not zero: the system from it alone
+    held = FirstOrderHold(np.asarray(sys.A), np.asarray(sys.B)[:, :1], uniform_step(t))
+    exact = HeldHistory(held, np.asarray(res.states), U[:1], float(t[0]))
+    return replace(out, exact=exact, moment_map=_moment_map(model, sys, labels))
+
+
+def _moment_map(model: FlightModel, sys, labels: list[str]) -> OutputMap:
+    """``M_T = C_M x + D_M alpha_g`` of ``sys`` (:meth:`FlightModel.gust_system`):
+    :func:`_assemble` is linear in the outputs ``Y = C x + D u`` (no constant term), so
+    applied to the unit outputs (one per "sample") it returns the map ``L`` with
+    ``M_T = L Y``."""
+    n_out = len(labels)
+    unit = _assemble(model, np.zeros(n_out), np.zeros(n_out), np.eye(n_out), labels)
+    L = unit.moment                                                  # (n_el, 2, n_out)
+    return OutputMap(L @ np.asarray(sys.C), L @ np.asarray(sys.D)[:, :1])
 
 
 def _require_stable(model: FlightModel, sys) -> None:

@@ -196,7 +196,7 @@ def diagrams(d: DesignLoads, path: Path) -> figures.SavedFigure:
         for k, e in enumerate(d.events):
             v = getattr(e, q)
             if v is not None:  # stations the event's stack does not hold: no line
-                ax.plot(d.stations, np.where(e.present, v / div, np.nan), lw=1.0,
+                ax.plot(d.stations, np.where(np.asarray(e.present), v / div, np.nan), lw=1.0,
                         color=f"C{k % 10}", label=e.name)
         g = getattr(d.envelope, q)
         if g is not None:
@@ -226,7 +226,7 @@ def _line_load_plot(d: DesignLoads, path: Path) -> figures.SavedFigure:
     vals = [d.line_loads[e.name].compression for e in d.events]
     div, unit = figures.scale_of(u, "line_load", *vals)
     for k, e in enumerate(d.events):
-        ax.plot(d.stations, np.where(e.present, d.line_loads[e.name].compression / div,
+        ax.plot(d.stations, np.where(np.asarray(e.present), d.line_loads[e.name].compression / div,
                                      np.nan), lw=1.0, color=f"C{k % 10}", label=e.name)
     allow = None if d.allowables is None else d.allowables.compression
     if allow is not None:

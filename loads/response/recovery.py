@@ -33,6 +33,18 @@ recovers its loads the same way so that the two solutions are comparable.
 Rigid-body coordinates carry no section loads of their own: their inertia enters through
 ``M_s`` (mode acceleration) or through the elastic modes' quasi-static response (mode
 displacement). Follower-thrust modes, whose rigid-body pair is coupled, are refused.
+
+Peaks between samples
+---------------------
+Both recoveries are linear in the elastic state ``[q, q']`` and the load histories
+``g``: with ``q'' = p - 2 zeta w q' - w^2 q`` (the equation of motion),
+``(q'' + 2 zeta w q') / w^2 = p / w^2 - q``, so mode acceleration is
+``M = sum m_n q_n + (M_s - sum m_n f_n / w_n^2) g`` (``f_n`` the modal force per unit
+history) and mode displacement ``sum m_n q_n``. The modal solution is exact between
+samples for histories linear between them, so :meth:`TransientLoads.peak_moment` reports
+the true peak of that continuous moment (:mod:`fem.peaks`), not the largest sample
+(which misses a crest by up to ``1 - cos(pi / 20)`` = 1.2 % at 20 samples per period).
+A direct (Newmark) solution has no such description: its peaks are the samples'.
 """
 
 from __future__ import annotations
@@ -50,6 +62,14 @@ from beams.modes import Modes
 from fem import newmark, solve_modal, surviving_rigid_modes
 from fem.compare import dataclass_eq
 from fem.errors import InputError, ModelError
+from fem.peaks import (
+    Extremes,
+    FirstOrderHold,
+    HeldHistory,
+    OutputMap,
+    combine,
+    sampled_extremes,
+)
 from fem.transient import uniform_step
 
 METHODS = ("mode_acceleration", "mode_displacement")
@@ -180,6 +200,19 @@ def _same_mesh(a: np.ndarray, b: np.ndarray, what: str) -> None:
                          f"({len(b)} vs {len(a)} nodes): pass the same stations to both")
 
 
+@dataclass(frozen=True, eq=False)
+class LoadPiece:
+    """The section loads of a stretch of a transient at every time, not only at the
+    samples: the exact modal solution (elastic state ``[q, q']``, load histories as
+    inputs) and the linear maps from it to the moment and the shear (each with leading
+    shape (n_elements, 2)). A transient whose modes change (a sequential release) has
+    one piece per phase."""
+
+    history: HeldHistory
+    moment: OutputMap
+    shear: OutputMap
+
+
 @dataclass(frozen=True)
 class TransientLoads:
     """Section loads of a transient at every element end.
@@ -192,6 +225,8 @@ class TransientLoads:
         ``Modes.moment_convention`` / ``shear_convention``
     method : ``"mode_acceleration"``, ``"mode_displacement"`` or ``"direct"``
     n_modes : elastic modes summed (0 for a direct solution)
+    exact : the loads between samples (see :class:`LoadPiece`), covering ``t[0]`` to
+        ``t[-1]``; empty for a direct solution, whose extremes are then the samples'
     """
 
     t: np.ndarray
@@ -200,13 +235,49 @@ class TransientLoads:
     shear: np.ndarray
     method: str
     n_modes: int
+    exact: tuple[LoadPiece, ...] = ()
+
+    def moment_extremes(self) -> Extremes:
+        """(n_elements, 2) largest and smallest moment over ``[t[0], t[-1]]`` and when:
+        between samples, exactly, when the loads have an exact description."""
+        if not self.exact:
+            return sampled_extremes(self.moment, self.t)
+        return combine([p.history.extremes(p.moment) for p in self.exact])
+
+    def shear_extremes(self) -> Extremes:
+        """As :meth:`moment_extremes`, for the shear."""
+        if not self.exact:
+            return sampled_extremes(self.shear, self.t)
+        return combine([p.history.extremes(p.shear) for p in self.exact])
+
+    def section_loads_at(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """Moment and shear (n_elements, 2), each section at its own time (``times``:
+        (n_elements, 2), or one time for all; within ``[t[0], t[-1]]``), e.g. the shear
+        when the moment of the section peaks: exact between samples (a time on a phase
+        boundary takes the later phase), linear between them for a direct solution."""
+        tau = np.broadcast_to(np.asarray(times, float), self.moment.shape[:2])
+        if not self.exact:
+            def between(h: np.ndarray) -> np.ndarray:
+                flat = h.reshape(-1, h.shape[-1])
+                return np.array([np.interp(s, self.t, row) for s, row in
+                                 zip(tau.reshape(-1), flat)]).reshape(tau.shape)
+            return between(self.moment), between(self.shear)
+        moment, shear = np.empty(tau.shape), np.empty(tau.shape)
+        for p in self.exact:
+            h = p.history
+            inside = (tau >= h.t0) if p is not self.exact[0] else np.ones(tau.shape, bool)
+            s = np.clip(tau, h.t0, h.t_end)
+            moment = np.where(inside, h.at(p.moment, s), moment)
+            shear = np.where(inside, h.at(p.shear, s), shear)
+        return moment, shear
 
     def peak_moment(self) -> np.ndarray:
-        """(n_elements, 2) largest |M| over time."""
-        return np.abs(self.moment).max(axis=-1)
+        """(n_elements, 2) largest |M| over time (true peak: :meth:`moment_extremes`)."""
+        return self.moment_extremes().peak
 
     def peak_shear(self) -> np.ndarray:
-        return np.abs(self.shear).max(axis=-1)
+        """(n_elements, 2) largest |V| over time (true peak: :meth:`shear_extremes`)."""
+        return self.shear_extremes().peak
 
     def moment_at(self, station: float) -> np.ndarray:
         """Moment history (n_steps,) on the section just aft of node ``station``."""
@@ -276,8 +347,48 @@ def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
         c = acceleration_terms(system, history, n)
         m_s, v_s = pseudostatic(system, case)
         moment, shear = m_s - m_n @ c, v_s - v_n @ c
+    piece = LoadPiece(held_history(system, case, history), *load_maps(system, n, method))
     return TransientLoads(t=history.t, element_x=md.element_x, moment=moment, shear=shear,
-                          method=method, n_modes=n)
+                          method=method, n_modes=n, exact=(piece,))
+
+
+def held_history(system: ModalSystem, case: LoadCase, history: ModalHistory) -> HeldHistory:
+    """The elastic modal solution of ``case`` at every time (:mod:`fem.peaks`): state
+    ``[q, q']`` of the elastic modes, inputs the case's load histories (linear between
+    samples), as :func:`integrate` solved it."""
+    _check_case(system, case)
+    el = system.elastic
+    held = FirstOrderHold.modal(system.modes.omega[el], history.zeta,
+                                system.modal_force[el], case.dt)
+    return HeldHistory(held, np.vstack([history.q, history.qd]), case.histories,
+                       float(history.t[0]))
+
+
+def load_maps(system: ModalSystem, n_modes: int | None = None,
+              method: str = "mode_acceleration") -> tuple[OutputMap, OutputMap]:
+    """Moment and shear (leading shape (n_elements, 2)) as linear maps of the state
+    ``[q, q']`` of :func:`held_history` and the load histories, with the first
+    ``n_modes`` elastic modes (all by default); see "Peaks between samples" in the
+    module docstring."""
+    if method not in METHODS:
+        raise InputError("method", method, f"must be one of {METHODS}")
+    md, el = system.modes, system.elastic
+    n_el = el.stop - el.start
+    n = n_el if n_modes is None else int(n_modes)
+    if not 0 <= n <= n_el:
+        raise InputError("n_modes", n_modes, f"must lie in [0, {n_el}] elastic modes")
+    keep = np.arange(n_el) < n
+    w2 = system.modes.omega[el] ** 2
+    out = []
+    for modal, static in ((md.moment[:, :, el], system.static_moment),
+                          (md.shear[:, :, el], system.static_shear)):
+        kept = modal * keep
+        C = np.concatenate([kept, np.zeros_like(kept)], axis=-1)
+        if method == "mode_displacement":
+            out.append(OutputMap(C))
+        else:
+            out.append(OutputMap(C, static - kept @ (system.modal_force[el] / w2[:, None])))
+    return out[0], out[1]
 
 
 
@@ -322,7 +433,7 @@ def direct(system: ModalSystem, case: LoadCase, zeta, x0=None, v0=None) -> Trans
     C = (MX * (2 * z * md.omega[el])) @ MX.T
     free = asm.supports.free_dofs(asm.n_dof)
     loads = [load_vectors(asm, p) for p in case.patterns]
-    F = sum(f[:, None] * g for (f, _), g in zip(loads, case.histories))
+    F = np.asarray(sum(f[:, None] * g for (f, _), g in zip(loads, case.histories)), float)
     x_0 = np.zeros(asm.n_dof) if x0 is None else np.asarray(x0, float)
     v_0 = np.zeros(asm.n_dof) if v0 is None else np.asarray(v0, float)
     sub = np.ix_(free, free)

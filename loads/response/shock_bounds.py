@@ -362,6 +362,14 @@ def conservatism(modes: Modes, gamma: np.ndarray, rec: GroundRecord,
         if np.all(tail < exact.moment + 1e-12 * exact.moment.max()) or ring > 1e3:
             break
         ring *= 2.0
+    return ratios_to_exact(modes, rec, bounds, exact), bounds, exact
+
+
+def ratios_to_exact(modes: Modes, rec: GroundRecord, bounds: ShockBounds,
+                    exact: ExactPeaks) -> Conservatism:
+    """The ratios estimate / exact peak of every method: at the section of the largest
+    exact moment, their range over the sections carrying at least a quarter of it
+    (smaller ones lie near moment nodes, where ratios blow up), and at the nose."""
     em = exact.moment
     i = np.unravel_index(np.argmax(em), em.shape)
     keep = em >= 0.25 * em[i]
@@ -372,6 +380,5 @@ def conservatism(modes: Modes, gamma: np.ndarray, rec: GroundRecord,
         rr = est[keep] / em[keep]
         ranges.append((float(rr.min()), float(rr.max())))
         nose.append(float(bounds.deflection.method(m)[0] / exact.deflection[0]))
-    c = Conservatism(rec.name, rec.family, float(modes.element_x[i]), tuple(ratios),
-                     tuple(ranges), tuple(nose), float(em[i]), float(exact.deflection[0]))
-    return c, bounds, exact
+    return Conservatism(rec.name, rec.family, float(modes.element_x[i]), tuple(ratios),
+                        tuple(ranges), tuple(nose), float(em[i]), float(exact.deflection[0]))
