@@ -4,7 +4,10 @@ written by tests/data/make_baseline_68894e2.py on that commit). The flight entri
 the campaign gust case were re-captured when the swivelled engine's CG-offset term
 entered the flight equations (issue 15; validated on its own in test_flight_swivel.py):
 it moved the poles by 1.0e-5 of their scale and the gust peaks by 9e-5 (the JSON's
-``flight_recaptured`` says so).
+``flight_recaptured`` says so). The release, gust and shock peaks were re-captured when
+they became true peaks between samples (issue 15, :mod:`fem.peaks`): each at or above
+the old sampled one, by at most 4.8e-4 (release), 4.3e-4 (gust) and 7.7e-7 (shock) of
+its column's scale, never below it by more than round-off (``peaks_recaptured``).
 
 Tolerance: round-off. Every quantity is compared with ``|new - old| <= 1e-9 x`` the largest
 magnitude of its table column (so that near-zero entries, e.g. the moment at the free
