@@ -343,3 +343,25 @@ def test_shock_exact_history_peaks(vehicle):
     assert r.summary.exact_moment == r.exact.moment[i]
     e = node_section(r.modes.element_x, float(r.modes.element_x[i[0], i[1]]))
     assert r.exact.time_of_moment[e] >= 0.0
+
+
+def test_gust_shear_is_the_mode_acceleration_shear_and_its_peak_is_true():
+    """The gust's shear history is the patterns' pseudostatic shear minus the modes'
+    acceleration terms, as the moment is; its exact map reproduces the samples, and its
+    true peak is never below them; the shear at the moment's peak time equals the
+    history there (taken at a sample time: the map reproduces the samples to round-off
+    of the C x + D u products)."""
+    from loads.analyses.flight import flight_analysis
+    from loads.vehicle import default_vehicle
+
+    g = flight_analysis(default_vehicle(), n_modes=4).gust
+    scale = np.abs(g.shear).max()
+    e = g.shear_extremes()
+    # never below a sample but for the round-off of the step's Chebyshev expansion and
+    # the C x + D u sums over ~100 states (2.8e-12 of the scale measured)
+    assert np.all(e.peak >= np.abs(g.shear).max(axis=-1) - 1e-10 * scale)
+    k = np.argmax(np.abs(g.moment), axis=-1)
+    t_k = g.t[k]
+    _, v = g.section_loads_at(t_k)
+    v_samples = np.take_along_axis(g.shear, k[..., None], -1)[..., 0]
+    np.testing.assert_allclose(v, v_samples, rtol=0, atol=1e-9 * scale)

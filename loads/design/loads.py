@@ -299,9 +299,9 @@ class _Analyses:
         if r.gust is None:
             raise _NotApplicable(f"flight analysis: {r.skipped}")
         runs = [(f"gust {r.gust_amplitude:.3g} {v.units.label('velocity')}", r.gust)]
-        m, _ = transient_peaks(runs, time_consistent=ev.combine == "time")
-        return Lateral("flight", m, None, f"flight: discrete {r.options.gust} gust, "
-                       f"{r.model.condition.label()} (no shear)")
+        m, v_ = transient_peaks(runs, time_consistent=ev.combine == "time")
+        return Lateral("flight", m, v_, f"flight: discrete {r.options.gust} gust, "
+                       f"{r.model.condition.label()}, mode acceleration")
 
     def _shock(self, ev: EventSpec) -> Lateral:
         v = self.vehicle

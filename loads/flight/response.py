@@ -87,12 +87,15 @@ class GustTimeResponse:
     open-loop model: no engine DOF); theta : rigid pitch (rad).
     q, qd, qdd : (N, n_t) elastic modal coordinates and derivatives (mass-normalized).
     element_x : (n_el, 2) stations; moment_static (M_R), moment_dynamic (M_F),
-    moment (M_T = M_R + M_F), moment_displacement (eq 25) : (n_el, 2, n_t) N m.
+    moment (M_T = M_R + M_F), moment_displacement (eq 25) : (n_el, 2, n_t) N m;
+    shear : (n_el, 2, n_t) N, by mode acceleration as ``M_T`` (the shear of the same
+    patterns and modes).
     histories : (4, n_t) the pattern histories ``[alpha_T, F_g, -m_e l delta'',
     -J_e delta'']`` ((2, n_t), ``[alpha_T, F_g]``, open loop).
-    exact, moment_map : the linear system's solution at every time (state and gust
-    input) and ``M_T`` as its output (leading shape (n_el, 2)); None for a response
-    without one (the nonlinear limit cycle), whose peaks are then the samples'.
+    exact, moment_map, shear_map : the linear system's solution at every time (state
+    and gust input) and ``M_T`` and the shear as its outputs (leading shape (n_el, 2));
+    None for a response without one (the nonlinear limit cycle), whose peaks are then
+    the samples'.
     """
 
     t: np.ndarray
@@ -112,8 +115,10 @@ class GustTimeResponse:
     moment: np.ndarray
     moment_displacement: np.ndarray
     histories: np.ndarray
+    shear: np.ndarray
     exact: HeldHistory | None = None
     moment_map: OutputMap | None = None
+    shear_map: OutputMap | None = None
 
     def at(self, station: float, what: str = "moment") -> np.ndarray:
         """History at the section just aft of node ``station`` of ``moment``,
@@ -133,6 +138,26 @@ class GustTimeResponse:
     def peak_moment(self) -> np.ndarray:
         """(n_el, 2) largest ``|M_T|`` over time, the true peak (:meth:`moment_extremes`)."""
         return self.moment_extremes().peak
+
+    def shear_extremes(self) -> Extremes:
+        """As :meth:`moment_extremes`, for the shear."""
+        if self.exact is None or self.shear_map is None:
+            return sampled_extremes(self.shear, self.t)
+        return self.exact.extremes(self.shear_map)
+
+    def section_loads_at(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """Moment and shear (n_el, 2), each section at its own time (``times``: (n_el, 2)
+        or one time), e.g. the shear when the section's moment peaks: exact between
+        samples with the linear system, else linear between samples."""
+        tau = np.broadcast_to(np.asarray(times, float), self.moment.shape[:2])
+        if self.exact is None or self.moment_map is None or self.shear_map is None:
+            def between(h: np.ndarray) -> np.ndarray:
+                flat = h.reshape(-1, h.shape[-1])
+                return np.array([np.interp(s, self.t, row) for s, row in
+                                 zip(tau.reshape(-1), flat)]).reshape(tau.shape)
+            return between(self.moment), between(self.shear)
+        return (self.exact.at(self.moment_map, tau),
+                self.exact.at(self.shear_map, tau))
 
 
 #: Output step: this fraction of the shorter of the shortest period kept and the gust
@@ -210,18 +235,20 @@ def response_to(model: FlightModel, t: np.ndarray, alpha_g: np.ndarray) -> GustT
     # the gust is the only input that is not zero: the system from it alone
     held = FirstOrderHold(np.asarray(sys.A), np.asarray(sys.B)[:, :1], uniform_step(t))
     exact = HeldHistory(held, np.asarray(res.states), U[:1], float(t[0]))
-    return replace(out, exact=exact, moment_map=_moment_map(model, sys, labels))
+    m_map, v_map = _load_maps(model, sys, labels)
+    return replace(out, exact=exact, moment_map=m_map, shear_map=v_map)
 
 
-def _moment_map(model: FlightModel, sys, labels: list[str]) -> OutputMap:
-    """``M_T = C_M x + D_M alpha_g`` of ``sys`` (:meth:`FlightModel.gust_system`):
-    :func:`_assemble` is linear in the outputs ``Y = C x + D u`` (no constant term), so
-    applied to the unit outputs (one per "sample") it returns the map ``L`` with
-    ``M_T = L Y``."""
+def _load_maps(model: FlightModel, sys, labels: list[str]) -> tuple[OutputMap, OutputMap]:
+    """``M_T = C_M x + D_M alpha_g`` and the shear likewise, of ``sys``
+    (:meth:`FlightModel.gust_system`): :func:`_assemble` is linear in the outputs
+    ``Y = C x + D u`` (no constant term), so applied to the unit outputs (one per
+    "sample") it returns the maps ``L`` with ``M_T = L Y``."""
     n_out = len(labels)
     unit = _assemble(model, np.zeros(n_out), np.zeros(n_out), np.eye(n_out), labels)
-    L = unit.moment                                                  # (n_el, 2, n_out)
-    return OutputMap(L @ np.asarray(sys.C), L @ np.asarray(sys.D)[:, :1])
+    C, D = np.asarray(sys.C), np.asarray(sys.D)[:, :1]
+    return (OutputMap(unit.moment @ C, unit.moment @ D),
+            OutputMap(unit.shear @ C, unit.shear @ D))
 
 
 def _require_stable(model: FlightModel, sys) -> None:
@@ -267,13 +294,15 @@ def _assemble(model: FlightModel, t, alpha_g, Y, labels) -> GustTimeResponse:
     m_n = md.moment[:, :, el]
     M_R = model.system.static_moment @ g
     hist = ModalHistory(t=t, q=q, qd=qd, qdd=qdd, zeta=model.zeta)
-    M_F = -(m_n @ acceleration_terms(model.system, hist))
+    acc = acceleration_terms(model.system, hist)
+    M_F = -(m_n @ acc)
+    shear = model.system.static_shear @ g - md.shear[:, :, el] @ acc
     return GustTimeResponse(
         t=t, alpha_g=np.asarray(alpha_g, float), alpha_T=alpha_T, theta=X[idx["theta"]],
         delta=delta, delta_rate=ddelta, delta_acc=dddelta,
         delta_c=Y[labels.index("delta_c")] if closed else zero, q=q, qd=qd, qdd=qdd,
         element_x=md.element_x, moment_static=M_R, moment_dynamic=M_F, moment=M_R + M_F,
-        moment_displacement=m_n @ q, histories=g)
+        moment_displacement=m_n @ q, histories=g, shear=shear)
 
 
 @dataclass(frozen=True)
