@@ -233,3 +233,32 @@ def test_campaign_envelopes_of_design_loads_over_a_vehicle_parameter(tmp_path):
     np.testing.assert_array_equal(env["design_moment"].maximum, np.maximum(*runs))
     assert np.max(np.abs(runs[0] - runs[1])) > 1e-3 * np.max(runs[0])
     assert {"design_compression", "design_shear", "design_line_load_compression"} <= set(env)
+
+
+def test_a_crosswind_adds_its_trimmed_loads_to_the_gusts(vehicle):
+    """A max-q event with ``wind_speed``: per section its moment is the gust's peak plus
+    the magnitude of the crosswind's quasi-steady moment at alpha_w = V_w / V (the gust
+    taken from the side that adds). On the design stations this holds exactly where the
+    moment is continuous; at a node where it jumps (point masses, the gimbal), the worse
+    side of the sum lies between the larger part and the sum of the parts' worse sides."""
+    from loads.analyses.flight import flight_analysis
+    from loads.flight.response import steady_wind_loads
+    from loads.options import FlightOptions
+
+    cond = vehicle.flight_conditions[0]
+    kw = dict(kind="max-q", lateral=("flight",), axial="flight", combine="time",
+              condition=cond.name)
+    v = _with_events(vehicle, (EventSpec("gust", **kw),
+                               EventSpec("gust+wind", wind_speed=25.0, **kw)))
+    d = design_loads(v)
+    gust, both = d.events
+    model = flight_analysis(v, v.options(FlightOptions)).model
+    w = steady_wind_loads(model, 25.0 / cond.velocity)
+    extra, _ = on_stations(Sections.static(w.element_x, np.abs(w.moment)), d.stations)
+    tol = 1e-9 * both.moment.max()
+    summed = both.moment - gust.moment
+    exact = np.abs(summed - extra) <= tol
+    assert exact.mean() > 0.9
+    assert np.all(both.moment <= gust.moment + extra + tol)
+    assert np.all(both.moment >= np.maximum(gust.moment, extra) - tol)
+    assert extra.max() > 0.1 * gust.moment.max()

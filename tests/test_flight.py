@@ -587,3 +587,43 @@ def test_closed_loop_needs_thrust_and_the_limit_cycle_an_engine(vehicle):
     t = np.arange(0.0, 0.1, 0.002)
     with pytest.raises(InputError, match="open loop"):
         limit_cycle(m, RateDamping(1.0, rate=0.1), np.zeros_like(t), t)
+
+
+def test_steady_crosswind_loads_are_the_limit_of_the_held_drift_response():
+    """The quasi-steady crosswind trim (loads.flight.response.steady_wind_loads) against
+    an independent route: the gust system with the drift velocity held at zero,
+    integrated to rest after a step of the wind angle (expm of the whole step, 800 s:
+    the slowest pole of the held system, a slosh mode at sigma = -0.049 1/s, has decayed
+    by e^-39): the states agree to 1e-9 of their size, and the moment is
+    self-equilibrated (zero at both free ends, to 1e-12 of its peak)."""
+    from scipy.linalg import expm
+
+    from loads.flight.model import flight_model
+    from loads.flight.response import steady_wind_loads
+
+    v = default_vehicle()
+    cond = v.flight_conditions[0]
+    model = flight_model(v, cond, None, 4)
+    alpha_w = 20.0 / cond.velocity
+    s = steady_wind_loads(model, alpha_w)
+    sys = model.gust_system()
+    A, B = np.asarray(sys.A), np.asarray(sys.B)[:, 0]
+    states = [x.removeprefix("vehicle_") for x in sys.state_labels]
+    iyd = states.index("y'")
+    A_held = A.copy()
+    A_held[iyd, :] = 0.0                       # y' stays at rest
+    B_held = B.copy()
+    B_held[iyd] = 0.0
+    n = A.shape[0]
+    aug = np.zeros((n + 1, n + 1))
+    aug[:n, :n], aug[:n, n] = A_held, B_held * alpha_w
+    x_end = expm(aug * 800.0)[:n, n]           # from rest, input held
+    labels = list(sys.output_labels)
+    y = np.asarray(sys.C) @ x_end + np.asarray(sys.D)[:, 0] * alpha_w
+    assert y[labels.index("alpha_T")] == pytest.approx(s.alpha_T, rel=1e-9)
+    assert x_end[states.index("delta")] == pytest.approx(s.delta, rel=1e-9)
+    peak = np.abs(s.moment).max()
+    assert abs(s.moment[0, 0]) <= 1e-12 * peak and abs(s.moment[-1, 1]) <= 1e-12 * peak
+    # the autopilot holds attitude against an unstable airframe: the nose is pushed out
+    # of the wind, so the angle of attack exceeds the wind's
+    assert s.alpha_T > alpha_w

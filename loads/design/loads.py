@@ -39,6 +39,7 @@ from loads.analyses.thrust import release_study
 from loads.design.envelope import DesignEnvelope, LoadEvent, envelope
 from loads.design.line_loads import LineLoads, line_loads, margin_of_safety
 from loads.design.spec import BURNOUT_LEFT, KINDS, Allowables, DesignSpec, EventSpec
+from loads.flight.response import steady_wind_loads
 from loads.options import (
     FlightOptions,
     GroundWindOptions,
@@ -300,8 +301,19 @@ class _Analyses:
             raise _NotApplicable(f"flight analysis: {r.skipped}")
         runs = [(f"gust {r.gust_amplitude:.3g} {v.units.label('velocity')}", r.gust)]
         m, v_ = transient_peaks(runs, time_consistent=ev.combine == "time")
-        return Lateral("flight", m, v_, f"flight: discrete {r.options.gust} gust, "
-                       f"{r.model.condition.label()}, mode acceleration")
+        note = (f"flight: discrete {r.options.gust} gust, {r.model.condition.label()}, "
+                "mode acceleration")
+        if ev.wind_speed:
+            # the crosswind's trimmed loads, with the gust from the side that adds
+            alpha_w = ev.wind_speed / r.model.condition.velocity
+            w = steady_wind_loads(r.model, alpha_w)
+            m = replace(m, value=m.value + np.abs(w.moment))
+            if v_ is not None:
+                v_ = replace(v_, value=v_.value + np.abs(w.shear))
+            note += (f", plus a {ev.wind_speed:.4g} {v.units.label('velocity')} "
+                     f"crosswind (alpha_w {np.degrees(alpha_w):.3g} deg, trimmed at "
+                     f"alpha_T {np.degrees(w.alpha_T):.3g} deg)")
+        return Lateral("flight", m, v_, note)
 
     def _shock(self, ev: EventSpec) -> Lateral:
         v = self.vehicle

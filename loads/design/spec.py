@@ -25,7 +25,10 @@ Combination of the lateral loads of several analyses: ``"peak"`` adds their peak
 are taken to coincide: conservative), ``"rss"`` takes the root-sum-square (independent
 random loads), ``"time"`` keeps one transient's moment, shear and axial load of the same
 instant (the instant of the largest moment at each station; one lateral analysis only).
-The axial load adds its own peak to the lateral loads of every combination.
+The axial load adds its own peak to the lateral loads of every combination. A flight
+event's ``wind_speed`` adds the quasi-steady loads of the crosswind a wind shear builds
+up (the vehicle trimmed at ``alpha_w = V_w / V``) to the gust's peaks, in the direction
+that adds (a gust from either side).
 """
 
 from __future__ import annotations
@@ -82,7 +85,10 @@ class EventSpec:
 
     ``condition`` names the ``[[flight_condition]]`` of a ``flight`` axial load or
     lateral analysis (default: the first); ``drag`` the axial drag force in flight
-    (default 0: neglected, as the vehicle's thrust/mass acceleration does)."""
+    (default 0: neglected, as the vehicle's thrust/mass acceleration does);
+    ``wind_speed`` the crosswind built up by wind shear at the condition (0: none),
+    whose quasi-steady trimmed loads add to the gust's peaks
+    (:func:`loads.flight.response.steady_wind_loads`)."""
 
     name: str
     kind: str
@@ -91,6 +97,7 @@ class EventSpec:
     combine: str | None = None
     condition: str | None = None
     drag: float = 0.0
+    wind_speed: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -115,6 +122,10 @@ class EventSpec:
         if self.condition is not None and not isinstance(self.condition, str):
             raise InputError("condition", self.condition, "must be text")
         checks.non_negative("drag", self.drag)
+        checks.non_negative("wind_speed", self.wind_speed)
+        if self.wind_speed and "flight" not in lateral:
+            raise InputError("wind_speed", self.wind_speed, "needs the 'flight' lateral "
+                             "analysis (the crosswind acts in flight)")
         object.__setattr__(self, "lateral", lateral)
         object.__setattr__(self, "axial", axial)
         object.__setattr__(self, "combine", combine)

@@ -471,3 +471,62 @@ def limit_cycle(model: FlightModel, law: RateDamping, alpha_g_t: np.ndarray,
                       rate_amplitude=float(0.5 * (r.max() - r.min())),
                       describing_band=law.negative_band(), element_x=nonlin.element_x,
                       peak_nonlinear=pk_nl, peak_linear=pk_l, ratio=ratio)
+
+
+@dataclass(frozen=True)
+class SteadyWindLoads:
+    """Quasi-steady loads of flight into a steady crosswind (the wind-shear build-up of
+    the angle of attack, slow beside the attitude loop): ``moment``, ``shear`` (n_el, 2),
+    the total angle of attack ``alpha_T`` (rad), the engine angle ``delta`` (rad; 0 open
+    loop) and the lateral acceleration (length/s^2) of the trimmed vehicle."""
+
+    element_x: np.ndarray
+    alpha_w: float
+    moment: np.ndarray
+    shear: np.ndarray
+    alpha_T: float
+    delta: float
+    lateral_acceleration: float
+
+
+def steady_wind_loads(model: FlightModel, alpha_w: float) -> SteadyWindLoads:
+    """The vehicle trimmed in a crosswind of angle ``alpha_w = V_w / V0`` (rad): every
+    state at rest but the lateral drift, which accelerates; the drift velocity is still
+    zero (the wind has just built up: the drift root's time constant, ~15 s on the
+    default vehicle, is long beside the attitude loop's). The equations of the gust
+    system ``x' = A x + B alpha_g`` with ``y' = 0`` held and ``x' = 0`` except ``y''``:
+    ``n - 1`` equations in the other ``n - 1`` states, solved directly; the loads are
+    the gust system's own moment and shear outputs (:func:`_load_maps`), the same
+    mode-acceleration recovery as the gust's. A fin-stabilized vehicle weathercocks to
+    ``alpha_T = 0`` and carries nothing; an autopilot holding attitude trims with the
+    engine and carries the aerodynamic load (NASA SP-8035, quasi-steady wind loads)."""
+    a = checks.finite("alpha_w", alpha_w)
+    sys = model.gust_system()
+    A, B = np.asarray(sys.A), np.asarray(sys.B)[:, 0]
+    states = [s.removeprefix("vehicle_") for s in sys.state_labels]
+    iyd = states.index("y'")
+    keep = np.array([i for i in range(A.shape[0]) if i != iyd])
+    Ak, rhs = A[np.ix_(keep, keep)], -B[keep] * a
+    x = np.zeros(A.shape[0])
+    try:
+        x[keep] = np.linalg.solve(Ak, rhs)
+    except np.linalg.LinAlgError:
+        x[keep] = np.nan
+    # the states' scales differ by many decades (actuator, modes): judge the solve by
+    # its residual, not by the condition number of the unscaled matrix
+    res = np.abs(Ak @ x[keep] - rhs).max()
+    if not (np.all(np.isfinite(x)) and res <= 1e-9 * (np.abs(Ak).max() * np.abs(x).max()
+                                                     + np.abs(rhs).max())):
+        raise ModelError(f"the {model.loop}-loop model has no quasi-steady trim in a "
+                         "crosswind (its equations without the drift are singular)")
+    labels = list(sys.output_labels)
+    m_map, v_map = _load_maps(model, sys, labels)
+    y = np.asarray(sys.C) @ x + np.asarray(sys.D)[:, 0] * a
+    i_alpha = labels.index("alpha_T")
+    delta = float(x[states.index("delta")]) if "delta" in states else 0.0
+    return SteadyWindLoads(
+        element_x=model.system.modes.element_x, alpha_w=a,
+        moment=m_map.C @ x + np.asarray(m_map.D)[..., 0] * a,
+        shear=v_map.C @ x + np.asarray(v_map.D)[..., 0] * a,
+        alpha_T=float(y[i_alpha]), delta=delta,
+        lateral_acceleration=float(A[iyd] @ x + B[iyd] * a))

@@ -297,6 +297,8 @@ EVENT = Table("design.event", True, (
     Key("condition", "text", None, Described("the first"), "the [[flight_condition]] of a "
         "flight event (name); \"stage N\" for a burnout of one stage"),
     Key("drag", "number", "force", 0.0, "axial drag in flight, at the nose"),
+    Key("wind_speed", "number", "velocity", 0.0, "flight: crosswind built up by wind "
+        "shear, its quasi-steady trimmed loads added to the gust's"),
 ), "load events of the design loads (none: one of every kind that applies)")
 
 DESIGN = Table("design", False, (
