@@ -546,7 +546,9 @@ def _fit_linear_load(asm: Assembled, f_q: np.ndarray, scale: np.ndarray) -> np.n
     B = np.stack([element.consistent_load(ones, zeros, L, phi),
                   element.consistent_load(zeros, ones, L, phi)], axis=2) * unit[:, :, None]
     rhs = f_q[:, :, 0] * unit
-    q = np.linalg.solve(np.einsum("eia,eib->eab", B, B), np.einsum("eia,ei->ea", B, rhs))
+    # The right side carries a trailing axis: numpy >= 2 reads a 2-D ``b`` as matrices.
+    q = np.linalg.solve(np.einsum("eia,eib->eab", B, B),
+                        np.einsum("eia,ei->ea", B, rhs)[:, :, None])[:, :, 0]
     misfit = np.abs(np.einsum("eia,ea->ei", B, q) - rhs).max()
     size = float((scale[:, :, 0] * unit).max())
     if misfit > _LOAD_FIT_TOLERANCE * size:
