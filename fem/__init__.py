@@ -1,4 +1,5 @@
-"""Generic finite-element core: DOF map, sparse assembly, supports, eigen and static solves.
+"""Generic finite-element core: DOF map, sparse assembly, supports, eigen and static solves;
+archives of results (:mod:`fem.archive`: ``save_archive``, ``load_archive``).
 
 This package knows nothing about missiles. It takes element tables (global DOF numbers
 plus local matrices) and returns sparse matrices, modes and static solutions.
@@ -6,6 +7,9 @@ plus local matrices) and returns sparse matrices, modes and static solutions.
 Units: consistent units throughout (like NASTRAN); nothing here converts units.
 """
 
+from fem.archive import ArchiveInfo, archive_info
+from fem.archive import load as load_archive
+from fem.archive import save as save_archive
 from fem.assembly import ElementTable, assemble
 from fem.dofs import DofMap
 from fem.eigen import EigenSolution, eigensolve
@@ -26,6 +30,10 @@ from fem.transient import (
 )
 
 __all__ = [
+    "ArchiveInfo",
+    "archive_info",
+    "load_archive",
+    "save_archive",
     "CoarseStepWarning",
     "CoupledModalTransient",
     "DirectResponse",
