@@ -107,14 +107,9 @@ def results(vehicle, tmp_path_factory):
         "DesignLoads": design_loads(vehicle),
         "CampaignResult": run_campaign(campaign, tmp_path_factory.mktemp("store"),
                                        progress=False),
+        "GroundWindLoads": ground_wind_loads(vehicle, GroundWindOptions(n_modes=4,
+                                                                        sweep_points=0)),
     }
-    # GroundWindLoads holds its shedding spectra as closures (see test_ground_wind_*):
-    # the rest of it is checked with the spectra's functions taken out
-    gw = ground_wind_loads(vehicle, GroundWindOptions(n_modes=4, sweep_points=0))
-    out["GroundWindLoads (spectra functions removed)"] = replace(
-        gw, lift_psd=replace(gw.lift_psd, function=None),
-        drag_psd=replace(gw.drag_psd, function=None))
-    out["_GroundWindLoads"] = gw
     return out
 
 
@@ -124,7 +119,7 @@ RESULTS = ["Vehicle", "Vehicle US-ft", "Configuration", "Modes launcher",
            "StationValues modes", "StationValues static", "SensorTable", "ModalSystem",
            "TransientLoads", "LaunchStudy", "ReleaseStudy", "Transient", "ModesResult",
            "ShockResult", "FlightResult", "DesignLoads", "CampaignResult",
-           "GroundWindLoads (spectra functions removed)"]
+           "GroundWindLoads"]
 
 
 # --- exact comparison ----------------------------------------------------------------------
@@ -412,13 +407,42 @@ def test_a_dataclass_of_another_package_is_refused_on_save(tmp_path):
         save(_Local(1.0), tmp_path / "x.npz")
 
 
-def test_ground_wind_loads_name_their_closure_spectra(results, tmp_path):
+def test_ground_wind_loads_keep_their_spectra_functions(results, tmp_path):
     """GroundWindLoads.lift_psd / drag_psd (loads.environment.spectra.InputPSD) hold
-    their PSD as a closure: refused, naming the field, until InputPSD holds data (the
-    change is described in the archive's report)."""
-    with pytest.raises(InputError, match=r"result\.lift_psd\.function = "
-                       r"'builtins:function': cannot be archived: code"):
-        save(results["_GroundWindLoads"], tmp_path / "g.npz")
+    their PSD as a frozen dataclass (``_SheddingPSD``: the Strouhal spectrum and its
+    scale), not a closure: the whole result round-trips, the PSDs compare equal by
+    value, and the loaded functions give the original values bit for bit."""
+    from loads.environment.spectra import StrouhalSpectrum
+
+    gw = results["GroundWindLoads"]
+    back = load(save(gw, tmp_path / "g.npz"))
+    identical(gw, back)
+    assert same(gw, back) and same(back, gw)
+    omega = np.concatenate([[0.0, 1e-3], np.geomspace(0.01, 1e3, 201)])
+    for name in ("lift_psd", "drag_psd"):
+        psd, loaded = getattr(gw, name), getattr(back, name)
+        assert type(loaded.function) is type(psd.function), name
+        assert isinstance(loaded.function.spectrum, StrouhalSpectrum), name
+        assert loaded == psd, name
+        values = psd(omega)
+        assert np.any(values > 0), name
+        assert loaded(omega).tobytes() == values.tobytes(), name
+        assert loaded.function(omega).tobytes() == psd.function(omega).tobytes(), name
+
+
+def test_every_input_psd_round_trips_with_its_function(tmp_path):
+    """Each InputPSD builder's function is data (white noise, Strouhal table, gusts)."""
+    from loads.environment.spectra import GustSpectrum, StrouhalSpectrum, white_noise
+
+    gust = GustSpectrum("von_karman", 2.0, 762.0)
+    table = StrouhalSpectrum(table_s=(0.1, 0.25, 0.4), table_f=(0.0, 1.0, 0.2))
+    omega = np.geomspace(1e-3, 1e3, 101)
+    for psd in (white_noise(2.5), table.psd(20.0, 1.5), gust.temporal(250.0),
+                gust.angle_of_attack(250.0)):
+        back = load(save(psd, tmp_path / "p.npz"))
+        identical(psd, back, psd.label)
+        assert back == psd, psd.label
+        assert back(omega).tobytes() == psd(omega).tobytes(), psd.label
 
 
 def test_not_an_archive_is_an_input_error(tmp_path):

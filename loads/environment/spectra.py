@@ -89,8 +89,22 @@ class InputPSD:
 def white_noise(level: float) -> InputPSD:
     """A constant one-sided PSD ``P`` (per rad/s) at every frequency (infinite mean square)."""
     checks.positive("level", level)
-    return InputPSD(lambda w: np.full(np.shape(w), float(level)), (), float("inf"),
-                    f"white {level:g}")
+    return InputPSD(_WhiteNoisePSD(float(level)), (), float("inf"), f"white {level:g}")
+
+
+# The PSD functions below are frozen dataclasses, not closures, so that a result holding
+# an InputPSD (GroundWindLoads.lift_psd) compares by value and can be archived
+# (fem.archive refuses code); each evaluates exactly as the closure it replaced did.
+
+
+@dataclass(frozen=True)
+class _WhiteNoisePSD:
+    """``P(omega) = level`` at every ``omega`` (:func:`white_noise`)."""
+
+    level: float
+
+    def __call__(self, w: np.ndarray) -> np.ndarray:
+        return np.full(np.shape(w), self.level)
 
 
 @dataclass(frozen=True)
@@ -160,12 +174,8 @@ class StrouhalSpectrum:
         checks.positive("speed", speed)
         checks.positive("diameter", diameter)
         scale = diameter / (2 * np.pi * speed)  # S = scale * omega
-        ms = self.rms**2
-
-        def p(w: np.ndarray) -> np.ndarray:
-            return ms * scale * self.normalized(scale * w)
-
-        return InputPSD(p, self._features(scale), ms,
+        return InputPSD(_SheddingPSD(self, float(scale)), self._features(scale),
+                        self.rms**2,
                         f"Strouhal PSD rms {self.rms:g} at U d = {speed:g} x {diameter:g}")
 
     def _features(self, scale: float) -> tuple[tuple[float, float], ...]:
@@ -175,6 +185,18 @@ class StrouhalSpectrum:
             widths = np.diff(ts).min() * np.ones_like(ts)
             return tuple((float(s / scale), float(h / scale)) for s, h in zip(ts, widths))
         return ((self.strouhal / scale, self.bandwidth * self.strouhal / scale),)
+
+
+@dataclass(frozen=True)
+class _SheddingPSD:
+    """``P(omega) = C_rms^2 scale F(scale omega)`` with ``scale = d / (2 pi U)``
+    (:meth:`StrouhalSpectrum.psd`)."""
+
+    spectrum: StrouhalSpectrum
+    scale: float
+
+    def __call__(self, w: np.ndarray) -> np.ndarray:
+        return self.spectrum.rms**2 * self.scale * self.spectrum.normalized(self.scale * w)
 
 
 def shedding_frequency(strouhal: float, speed: float, diameter: float) -> float:
@@ -251,7 +273,7 @@ class GustSpectrum:
         checks.positive("velocity", velocity)
         V = float(velocity)
         corner = V / self.scale_length  # rad/s where L Omega = 1
-        return InputPSD(lambda w: self.spatial(w / V) / V, ((0.0, corner),),
+        return InputPSD(_TemporalGustPSD(self, V), ((0.0, corner),),
                         self.sigma**2, f"{self.kind} {self.component} sigma {self.sigma:g}, "
                         f"L {self.scale_length:g} at V {V:g}")
 
@@ -259,5 +281,29 @@ class GustSpectrum:
         """PSD (rad^2 per rad/s) of the gust angle of attack ``alpha = V_w / V_0``."""
         vel = self.temporal(velocity)
         V2 = float(velocity) ** 2
-        return InputPSD(lambda w: vel(w) / V2, vel.features, vel.mean_square / V2,
+        return InputPSD(_ScaledPSD(vel, V2), vel.features, vel.mean_square / V2,
                         "angle of attack of " + vel.label)
+
+
+@dataclass(frozen=True)
+class _TemporalGustPSD:
+    """``P(omega) = Phi(omega / V) / V`` at flight speed ``velocity``
+    (:meth:`GustSpectrum.temporal`)."""
+
+    spectrum: GustSpectrum
+    velocity: float
+
+    def __call__(self, w: np.ndarray) -> np.ndarray:
+        return self.spectrum.spatial(w / self.velocity) / self.velocity
+
+
+@dataclass(frozen=True)
+class _ScaledPSD:
+    """``P(omega) = psd(omega) / divisor`` (:meth:`GustSpectrum.angle_of_attack`:
+    ``divisor = V^2``)."""
+
+    psd: InputPSD
+    divisor: float
+
+    def __call__(self, w: np.ndarray) -> np.ndarray:
+        return self.psd(w) / self.divisor
