@@ -85,7 +85,7 @@ lift-off and at 60 s (rigid-body modes 1-2, slosh 3-6, bending from 7):
 >>> from loads.vehicle import default_vehicle
 >>> vehicle = default_vehicle()
 >>> t0, t60 = (vehicle.configuration("flight", t) for t in (0.0, 60.0))
->>> a, b = t0.modes(12), t60.modes(12)
+>>> a, b = t0.modes(10), t60.modes(10)                 # 10 elastic + the rigid pair
 >>> x = a.cross_orthogonality(b, t0.model, t60.model)   # mass-weighted
 >>> [(i, j, round(v, 2)) for i, j, v in x.pairs()][4:10]  # (mode at 0 s, at 60 s, |X|)
 [(5, 5, 0.98), (6, 6, 0.99), (7, 7, 0.95), (8, 8, 0.88), (9, 9, 0.76), (10, 11, 0.44)]
@@ -102,7 +102,7 @@ second (their shapes change: ``|X|`` 0.88 and 0.76 above); 10 s steps follow nin
 >>> from beams import track_modes
 >>> times = np.arange(0.0, 101.0, 10.0)                 # s
 >>> configs = [vehicle.configuration("flight", t) for t in times]
->>> tracks = track_modes([c.modes(12) for c in configs], [c.model for c in configs],
+>>> tracks = track_modes([c.modes(10) for c in configs], [c.model for c in configs],
 ...                      times)
 >>> tracks  # doctest: +ELLIPSIS
 ModeTracks(16 tracks through 11 configurations, ...; 9 complete, 4 lost, 4 born; ...)
@@ -650,11 +650,11 @@ def track_modes(modes: Sequence[Modes], models: Sequence[StickModel],
         for i in sorted(set(range(modes[k - 1].n)) - {i for i, _ in pairs}):
             gaps.append(Gap(k - 1, i + 1, "lost", float(X[i].max(initial=0.0)),
                             int(track_of[k - 1][i])))
-        for j in np.flatnonzero(current < 0):
-            current[j] = n_tracks
+        for born in np.flatnonzero(current < 0):
+            current[born] = n_tracks
             n_tracks += 1
-            gaps.append(Gap(k, int(j) + 1, "born", float(X[:, j].max(initial=0.0)),
-                            int(current[j])))
+            gaps.append(Gap(k, int(born) + 1, "born", float(X[:, born].max(initial=0.0)),
+                            int(current[born])))
         track_of.append(current)
         links.append(link)
 

@@ -256,17 +256,32 @@ class StickModel:
 
     def modes(
         self, n: int = 10, axial_acceleration: float = 0.0,
-        thrust_station: float | None = None, stations=(),
+        thrust_station: float | None = None, stations=(), kinds=None,
     ) -> Modes:
-        """Lowest ``n`` modes (rigid-body modes first). See :func:`beams.modes.solve_modes`."""
-        from beams.modes import solve_modes  # noqa: PLC0415 - it imports this module
+        """The rigid-body modes (first, not counted) and the lowest ``n`` elastic modes
+        (of ``kinds``: ``("bending",)`` skips the slosh modes). See
+        :func:`beams.modes.solve_modes`."""
+        from beams.modes import (  # noqa: PLC0415 - it imports this module
+            check_mode_count,
+            elastic_kinds,
+            solve_modes,
+        )
 
-        # checked before the memo (6.0 == 6 as a key), as solve_modes checks it
-        if not isinstance(n, (int, np.integer)) or n < 1:
-            raise InputError("n", n, "must be an integer >= 1")
-        key = ("modes", n, axial_acceleration, thrust_station, station_key(stations))
+        check_mode_count(n)  # before the memo: 6.0 == 6 as a key
+        wanted = elastic_kinds(kinds)
+        key = ("modes", n, axial_acceleration, thrust_station, station_key(stations), wanted)
         return self.memoized(key, lambda: solve_modes(self, n, axial_acceleration,
-                                                      thrust_station, stations))
+                                                      thrust_station, stations, wanted))
+
+    @property
+    def n_rigid(self) -> int:
+        """Rigid-body modes its supports leave (two free-free, none clamped): the modes
+        :meth:`modes` adds before the ``n`` elastic ones."""
+        from beams.assembly import assemble_model  # noqa: PLC0415 - it imports this module
+        from fem.supports import surviving_rigid_modes  # noqa: PLC0415 - with it
+
+        asm = assemble_model(self, ())
+        return int(surviving_rigid_modes(asm.rigid_body, asm.supports).shape[1])
 
     def mass_properties(self) -> MassProperties:
         """Total mass, CG station and pitch inertia about the CG."""

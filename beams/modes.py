@@ -157,6 +157,34 @@ class Modes:
             normalization=to,
         )
 
+    def subset(self, modes) -> Modes:
+        """These modes with only the columns ``modes`` (0-based indices, in that order;
+        the rigid-body modes, if any, must come first and all). The mesh and the
+        whole-model quantities (``participating_mass``, ``sturm_count``) stay."""
+        idx = np.asarray(modes, dtype=int).reshape(-1)
+        if idx.size == 0 or idx.min() < 0 or idx.max() >= self.n or np.unique(idx).size < idx.size:
+            raise InputError("modes", modes, f"must be distinct indices in [0, {self.n})")
+        if not np.array_equal(idx[:self.n_rigid], np.arange(self.n_rigid)):
+            raise InputError("modes", modes, f"must start with the {self.n_rigid} rigid-body "
+                                             "modes 0 ... n_rigid - 1")
+        return replace(
+            self,
+            frequency=self.frequency[idx], eigenvalue=self.eigenvalue[idx],
+            kind=tuple(self.kind[i] for i in idx), deflection=self.deflection[:, idx],
+            rotation=self.rotation[:, idx], slosh_displacement=self.slosh_displacement[:, idx],
+            moment=self.moment[:, :, idx], shear=self.shear[:, :, idx],
+            generalized_mass=self.generalized_mass[idx], effective_mass=self.effective_mass[idx],
+            slosh_energy=self.slosh_energy[idx], vectors=self.vectors[:, idx],
+            left_vectors=self.left_vectors[:, idx], residual=self.residual[idx],
+        )
+
+    def of_kind(self, kinds) -> Modes:
+        """The rigid-body modes and the elastic modes of ``kinds`` (``"bending"``,
+        ``"slosh"`` or both), in order."""
+        wanted = elastic_kinds(kinds)
+        return self.subset([i for i, k in enumerate(self.kind)
+                            if i < self.n_rigid or k in wanted])
+
     # --- comparison (beams.correlation) ------------------------------------------
 
     def mac(self, other: Modes) -> correlation.ModeCorrelation:
@@ -304,14 +332,21 @@ class Modes:
 
 def solve_modes(
     model: StickModel, n: int, axial_acceleration: float = 0.0,
-    thrust_station: float | None = None, stations=(),
+    thrust_station: float | None = None, stations=(), kinds=None,
 ) -> Modes:
-    """Lowest ``n`` modes of ``model`` (rigid-body modes included and first).
+    """The rigid-body modes and the lowest ``n`` elastic modes of ``model``.
+
+    The package's one way to count modes: ``n`` counts *elastic* modes (slosh and
+    bending); the rigid-body modes the supports leave (two free-free, none on the
+    launcher) always come first and are not counted. ``kinds`` keeps only elastic modes
+    of those kinds (``("bending",)``: bending modes only, the slosh modes between them
+    skipped), still ``n`` of them.
 
     Parameters
     ----------
     model : StickModel
-    n : number of modes, rigid-body modes included.
+    n : number of elastic modes (of ``kinds``), rigid-body modes not counted; 0 keeps
+        the rigid-body modes alone (a rigid airframe).
     axial_acceleration : axial acceleration (m/s^2) loading every mass aft: gravity on
         the pad, thrust acceleration ``T/m`` in flight. Zero: no axial load.
     thrust_station : station of the axial reaction. On a supported model (no rigid-body
@@ -319,16 +354,20 @@ def solve_modes(
         the follower thrust at the engine gimbal (required).
     stations : extra mesh nodes (e.g. the stations of the loads a transient applies;
         :meth:`StickModel.static` with the same loads and ``stations`` meshes alike).
+    kinds : None (every elastic mode) or a collection of ``"slosh"``, ``"bending"``.
 
     Raises
     ------
+    InputError
+        ``n`` not a non-negative integer (or 0 with no rigid-body mode), or more
+        elastic modes (of ``kinds``) than the model has; an unknown kind.
     ModelError
         Axial load past buckling (or a follower thrust past flutter), a vehicle free to
         tip under a fixed-direction axial load, or a mechanism.
     """
 
-    if not isinstance(n, (int, np.integer)) or n < 1:
-        raise InputError("n", n, "must be an integer >= 1")
+    check_mode_count(n)
+    wanted = elastic_kinds(kinds)
     a = float(axial_acceleration)
     if not np.isfinite(a):
         raise InputError("axial_acceleration", axial_acceleration, "must be finite")
@@ -338,20 +377,65 @@ def solve_modes(
     asm = assemble_model(model, extra)
     rigid = surviving_rigid_modes(asm.rigid_body, asm.supports)
     r = rigid.shape[1]
+    if n == 0 and r == 0:
+        raise InputError("n", n, "the supports leave no rigid-body mode: ask for at "
+                                 "least one elastic mode")
+    free = asm.supports.free_dofs(asm.n_dof)
+    if r + n > free.size:
+        raise InputError("n", n, f"the model has only {free.size - r} elastic modes "
+                                 f"({free.size} free DOFs, {r} rigid-body modes)")
     K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
     axial = None
     if a != 0.0:
         axial = axial_condition(model, asm, a, thrust_station, r)
         K = K + axial.stiffness
-    free = asm.supports.free_dofs(asm.n_dof)
-    sol = eigensolve(
-        K[free][:, free], asm.mass[free][:, free], n,
-        rigid=rigid[free], symmetric=not (axial is not None and axial.follower),
-    )
-    X = np.zeros((asm.n_dof, sol.vectors.shape[1]))
-    Y = np.zeros_like(X)
-    X[free], Y[free] = sol.vectors, sol.left_vectors
-    return _result(asm, axial, sol, X, Y, tuple(sl.name for sl in model.slosh))
+    Kf, Mf = K[free][:, free], asm.mass[free][:, free]
+    symmetric = not (axial is not None and axial.follower)
+    slosh_names = tuple(sl.name for sl in model.slosh)
+    # Each slosh mass adds one slosh-dominated mode at most below a bending one, so
+    # n + n_slosh elastic modes hold n of either kind; the loop is a guard.
+    count = r + n + (0 if wanted == ELASTIC_KINDS else len(model.slosh))
+    while True:
+        count = min(count, free.size)
+        sol = eigensolve(Kf, Mf, count, rigid=rigid[free], symmetric=symmetric)
+        X = np.zeros((asm.n_dof, sol.vectors.shape[1]))
+        Y = np.zeros_like(X)
+        X[free], Y[free] = sol.vectors, sol.left_vectors
+        modes = _result(asm, axial, sol, X, Y, slosh_names)
+        chosen = [i for i in range(r, modes.n) if modes.kind[i] in wanted]
+        if len(chosen) >= n or count == free.size:
+            break
+        count *= 2
+    if len(chosen) < n:
+        raise InputError("n", n, f"the model has only {len(chosen)} elastic modes of "
+                                 f"kinds {wanted}")
+    if chosen[:n] == list(range(r, r + n)) and modes.n == r + n:
+        return modes
+    return modes.subset(list(range(r)) + chosen[:n])
+
+
+def check_mode_count(n) -> int:
+    """``n`` as the package counts modes: elastic modes, an integer >= 0."""
+    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 0:
+        raise InputError("n", n, "must be an integer >= 0 (elastic modes; 0: the "
+                                 "rigid-body modes alone)")
+    return int(n)
+
+
+#: The kinds of elastic mode (:attr:`Modes.kind` besides ``"rigid"``).
+ELASTIC_KINDS = ("slosh", "bending")
+
+
+def elastic_kinds(kinds) -> tuple[str, ...]:
+    """The elastic kinds ``kinds`` names (None: all), in :data:`ELASTIC_KINDS` order."""
+    if kinds is None:
+        return ELASTIC_KINDS
+    names = (kinds,) if isinstance(kinds, str) else tuple(kinds)
+    bad = [k for k in names if k not in ELASTIC_KINDS]
+    if bad or not names:
+        raise InputError("kinds", kinds, f"must name some of {ELASTIC_KINDS} (rigid-body "
+                                         "modes are always kept)")
+    return tuple(k for k in ELASTIC_KINDS if k in names)
 
 
 def _result(asm: Assembled, axial: AxialState | None, sol, X, Y, slosh_names) -> Modes:

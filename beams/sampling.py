@@ -92,7 +92,7 @@ nodes:
 
 >>> from beams import StickModel, sensor_table
 >>> model = StickModel.uniform(10.0, 8, EI=2.0e9, KAG=5.0e9, rhoA=100.0, rhoI=1.0)
->>> modes = model.modes(4)
+>>> modes = model.modes(2)               # 2 elastic modes and the rigid pair
 >>> v = modes.at([3.3, 0.7], model)
 >>> v.moment.shape                       # (stations, modes)
 (2, 4)

@@ -12,7 +12,8 @@ free-free, 2N clamped).
 What is measured
 ----------------
 ours
-    ``StickModel.uniform(...)`` (+ ``.clamp(0.0)``) and ``.modes(n=20)``: model
+    ``StickModel.uniform(...)`` (+ ``.clamp(0.0)``) and ``.modes(n=20 - n_rigid)`` (20
+    modes in all; ``n`` counts elastic modes, the peers count all): model
     validation, meshing, assembly, the eigen-solution (shift-invert Lanczos on the bordered
     matrix plus a Sturm-sequence check) and the mode post-processing (section loads,
     effective masses). Broken down so users see where time goes: *assemble* is
@@ -118,8 +119,10 @@ def stick(n_elements: int, clamped: bool) -> StickModel:
 
 
 def ours_modes(n_elements: int, clamped: bool) -> np.ndarray:
-    """The whole user call: build the model and solve its 20 lowest modes."""
-    return stick(n_elements, clamped).modes(n=N_MODES).frequency
+    """The whole user call: build the model and solve its 20 lowest modes (rigid-body
+    ones included, as the peers count them)."""
+    model = stick(n_elements, clamped)
+    return model.modes(n=N_MODES - model.n_rigid).frequency
 
 
 def solve_inputs(model: StickModel):
@@ -360,7 +363,7 @@ def print_case(title: str, rows: list[Row], repeats: int) -> None:
 
 
 def print_legend(rows: list[Row]) -> None:
-    print("  ours = StickModel + modes(n=20) end to end; assemble = assemble_model; "
+    print("  ours = StickModel + modes(n=20 - n_rigid) end to end; assemble = assemble_model; "
           "solve = fem.eigensolve;")
     print("  other = ours - assemble - solve (supports, post-processing: section loads, "
           "effective masses)")

@@ -174,7 +174,7 @@ class ModesOptions(Options):
                             "flight")
     time: float = option(0.0, "flight time from lift-off", unit="time",
                          check="non_negative")
-    n_modes: int = option(12, "number of modes, rigid-body modes included",
+    n_modes: int = option(12, "elastic modes (rigid-body modes added, not counted)",
                           flags=("-n", "--n-modes"), check="count", main=True)
 
 
@@ -370,7 +370,8 @@ class NastranOptions(Options):
                             "flight")
     time: float = option(0.0, "flight time from lift-off", unit="time",
                          check="non_negative")
-    n_modes: int = option(12, "modes requested by the EIGRL card (0: bulk data only)",
+    n_modes: int = option(12, "modes requested by the EIGRL card, rigid-body modes "
+                          "included as NASTRAN counts them (0: bulk data only)",
                           flags=("-n", "--n-modes"), check="count0")
     axial: bool = option(False, "leave the axial DOF free (default: planar bending, T1 "
                          "held)")

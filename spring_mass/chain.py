@@ -334,15 +334,21 @@ class Chain:
     def modes(self, config: str = "launcher", n: int | None = None) -> ChainModes:
         """Axial modes on the launcher (``K0`` under the base) or free-free (seed eq. 61).
 
-        Free-free has one rigid-body mode (axial translation), known from the model."""
+        ``n`` counts elastic modes (default: all), as :meth:`beams.StickModel.modes`
+        does: free-free adds its one rigid-body mode (axial translation, known from the
+        model) first, not counted."""
         if config not in ("launcher", "free"):
             raise InputError("config", config, "must be 'launcher' or 'free'")
-        n = self.n if n is None else n
-        if not isinstance(n, (int, np.integer)) or not 1 <= n <= self.n:
-            raise InputError("n", n, f"must be an integer in [1, {self.n}]")
         supported = config == "launcher"
+        n_elastic = self.n - (0 if supported else 1)
+        if n is None:
+            n = n_elastic  # a one-node chain free-free: its rigid-body mode alone
+        elif not isinstance(n, (int, np.integer)) or not 1 <= n <= n_elastic:
+            raise InputError("n", n, f"must be an integer in [1, {n_elastic}] (elastic "
+                                     f"modes {config})")
         rigid = None if supported else np.ones((self.n, 1))
-        sol = eigensolve(self.stiffness(launcher=supported), self.mass_matrix(), n, rigid=rigid)
+        sol = eigensolve(self.stiffness(launcher=supported), self.mass_matrix(),
+                         n + (0 if supported else 1), rigid=rigid)
         lam = sol.eigenvalues
         return ChainModes(
             frequency=np.sqrt(np.abs(lam)) / (2 * np.pi),

@@ -116,8 +116,8 @@ def test_free_vehicle_follower_thrust_keeps_rigid_modes_at_zero():
     T = 40 * EI / L**2
     a = T / (rhoA * L)
     m = StickModel.uniform(length=L, n_elements=60, EI=EI, KAG=np.inf, rhoA=rhoA)
-    md = m.modes(n=5, axial_acceleration=a, thrust_station=L)
-    assert md.follower and md.n_rigid == 2
+    md = m.modes(n=3, axial_acceleration=a, thrust_station=L)  # 3 elastic + 2 rigid
+    assert md.follower and md.n_rigid == 2 and md.n == 5
     w1 = md.eigenvalue[2]
     assert np.all(np.abs(md.eigenvalue[:2]) < 1e-10 * w1)
     np.testing.assert_allclose(md.left_vectors.T @ _mass(m) @ md.vectors, np.eye(5), atol=1e-8)
@@ -222,7 +222,7 @@ def test_bad_attachments_and_conditions():
     with pytest.raises(InputError, match="spring"):
         m.add_spring(x=1.0)
     with pytest.raises(InputError, match="n ="):
-        m.modes(n=0)
+        m.modes(n=-1)
     with pytest.raises(InputError, match="thrust_station"):
         m.modes(n=3, axial_acceleration=10.0)  # free vehicle: where does the thrust act?
     with pytest.raises(InputError, match="axial_acceleration"):
@@ -292,13 +292,16 @@ def test_repeated_slosh_eigenvalue_passes_the_sturm_check():
     assert md.eigenvalue[2] == pytest.approx(md.eigenvalue[4], rel=1e-8)  # triple root
 
 
-def test_rigid_only_request_under_follower_thrust_keeps_biorthogonality():
-    """n <= n_rigid with a follower thrust: the left vectors still satisfy Y^T M X = I."""
+def test_small_request_under_follower_thrust_keeps_biorthogonality():
+    """No, one or two elastic modes with a follower thrust (the rigid pair added): the
+    left vectors still satisfy Y^T M X = I."""
     m = StickModel.uniform(length=20.0, n_elements=40, EI=1e8, KAG=np.inf, rhoA=100.0)
-    for n in (1, 2):
+    for n in (0, 1, 2):  # 0: the rigid pair alone
         md = m.modes(n=n, axial_acceleration=30.0, thrust_station=18.0)
+        assert md.n == n + 2
         M = assemble_model(m, (18.0,)).mass
-        np.testing.assert_allclose(md.left_vectors.T @ M @ md.vectors, np.eye(n), atol=1e-10)
+        np.testing.assert_allclose(md.left_vectors.T @ M @ md.vectors, np.eye(md.n),
+                                   atol=1e-10)
     np.testing.assert_allclose(md.effective_mass[0, 0], 2000.0, rtol=1e-10)
 
 
@@ -327,3 +330,19 @@ def test_negative_acceleration_on_a_free_vehicle_is_refused():
     m = StickModel.uniform(length=10.0, n_elements=10, EI=1e8, KAG=1e8, rhoA=10.0)
     with pytest.raises(InputError, match="axial_acceleration"):
         m.modes(n=4, axial_acceleration=-5.0, thrust_station=10.0)
+
+
+def test_bad_mode_counts_name_the_count():
+    """n counts elastic modes: negative, non-integer, 0 with no rigid-body mode, more than
+    the free DOFs leave, or an unknown kind are refused before any solve."""
+    m = StickModel.uniform(length=10.0, n_elements=4, EI=1e6, KAG=np.inf, rhoA=10.0)
+    pad = m.add_spring(x=10.0, lateral=1e6, rotational=1e6)
+    for model, n, match in ((m, -1, "n = -1: must be an integer >= 0"),
+                            (m, 2.0, "n = 2.0: must be an integer"),
+                            (pad, 0, "n = 0: the supports leave no rigid-body mode"),
+                            (m, 9, "n = 9: the model has only 8 elastic modes")):
+        with pytest.raises(InputError, match=match):
+            model.modes(n)
+    with pytest.raises(InputError, match="kinds = .torsion."):
+        m.modes(1, kinds="torsion")
+    assert m.modes(0).n == m.modes(0).n_rigid == 2 and m.modes(8).n == 10

@@ -48,7 +48,7 @@ def stick_models(draw, support=None, slosh=True):
 
 def all_modes(m, **kw):
     asm = assemble_model(m)
-    n = asm.n_dof - len(asm.supports.fixed)
+    n = asm.n_dof - len(asm.supports.fixed) - m.n_rigid  # every elastic mode
     return m.modes(n=n, **kw), asm
 
 

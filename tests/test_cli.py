@@ -61,4 +61,6 @@ def test_console_script_entry_point_runs(tmp_path):
         check=False,
     )
     assert proc.returncode == 0, proc.stderr
-    assert len(json.loads(proc.stdout)["modes"]) == 3
+    kinds = [m["kind"] for m in json.loads(proc.stdout)["modes"]]
+    # -n counts elastic modes: three, after the free-free rigid pair
+    assert kinds[:2] == ["rigid", "rigid"] and len(kinds) == 5 and "rigid" not in kinds[2:]

@@ -145,7 +145,8 @@ def test_intermediate_phase_has_the_modes_of_the_vehicle_on_the_aft_shoe(rail_st
     v, st = rail_study
     mid = st.phases[1]
     free = v.configuration("launcher").model.free()
-    alone = free.add_spring(30.0, 1.0e9).modes(mid.system.modes.n, stations=(12.0, 30.0)
+    n_elastic = mid.system.modes.n - mid.system.modes.n_rigid
+    alone = free.add_spring(30.0, 1.0e9).modes(n_elastic, stations=(12.0, 30.0)
                                                + st.system.patterns[0].stations())
     assert mid.system.modes.n_rigid == alone.n_rigid == 1
     np.testing.assert_allclose(mid.frequencies, alone.frequency[1:], rtol=1e-9)

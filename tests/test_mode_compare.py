@@ -44,9 +44,10 @@ def vehicle():
 
 @pytest.fixture(scope="module")
 def flight(vehicle):
-    """The default vehicle's flight configurations at its flight times, 12 modes each."""
+    """The default vehicle's flight configurations at its flight times, 10 elastic modes
+    each (12 with the rigid pair)."""
     configs = [vehicle.configuration("flight", t) for t in vehicle.flight_times]
-    return configs, [c.modes(12) for c in configs]
+    return configs, [c.modes(10) for c in configs]
 
 
 def normalized_gram(V, M):
@@ -130,8 +131,8 @@ def test_slosh_dofs_are_matched_by_tank_name_not_order():
     """The same beam with its slosh masses added in the other order (other DOF numbers)
     is the same structure: cross-orthogonality the identity, MAC diagonal 1."""
     a_model, b_model = beam(), beam(TANKS[::-1])
-    a, b = a_model.modes(8), b_model.modes(8)
-    assert a.slosh_names != b.slosh_names
+    a, b = a_model.modes(6), b_model.modes(6)   # 6 elastic + the rigid pair
+    assert a.slosh_names != b.slosh_names and a.n == 8
     x = a.cross_orthogonality(b, a_model, b_model)
     np.testing.assert_allclose(np.abs(x.values), np.eye(8), atol=1e-8)
     np.testing.assert_allclose(np.diag(a.mac(b).values), 1.0, atol=1e-10)

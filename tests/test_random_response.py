@@ -143,7 +143,7 @@ def test_bad_inputs():
 @pytest.fixture(scope="module")
 def flight():
     cfg = default_vehicle().configuration("flight", 60.0)
-    return cfg, cfg.modes(8)
+    return cfg, cfg.modes(6)
 
 
 def test_slender_body_normal_force_sums_to_2_q_s_max(flight):
@@ -165,7 +165,7 @@ def test_gust_without_lag_is_the_fully_correlated_double_sum(flight):
     r = open_loop_gust(cfg.model, modes, cfg.thrust_station, cond, g, 0.01, penetration=False)
     xq, _, B = quadrature_projection(modes, cfg.model, cfg.thrust_station)
     W = (B * normal_force_slope(cfg.model, xq, cond.dynamic_pressure)).sum(axis=1)[2:]
-    ref = modal_covariance(modes.omega[2:], np.full(6, 0.01), np.outer(W, W),
+    ref = modal_covariance(modes.omega[2:], np.full(W.size, 0.01), np.outer(W, W),
                            g.angle_of_attack(cond.velocity), "full")
     assert np.allclose(r.covariance.c0, ref.c0, rtol=1e-12, atol=1e-12 * np.abs(ref.c0).max())
     # the Gauss rule integrates the stepwise n_alpha to 1e-3 (steps inside elements)

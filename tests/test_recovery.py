@@ -26,7 +26,7 @@ def ramp_step(t: np.ndarray, rise: float) -> np.ndarray:
 
 def complete(model: StickModel, patterns):
     n_dof = assemble_model(model).n_dof
-    return modal_system(model, n_dof, patterns)
+    return modal_system(model, n_dof - model.n_rigid, patterns)  # every mode
 
 
 def test_complete_mode_acceleration_equals_full_state_space_solution():
@@ -165,7 +165,7 @@ def test_bad_load_case_names_the_field(kwargs, field):
 
 def test_bad_recovery_input_names_the_field():
     model = beam(4)
-    system = modal_system(model, 6, [ENGINE])
+    system = modal_system(model, 4, [ENGINE])   # 4 elastic modes
     f_top = system.modes.frequency[-1]
     t = np.arange(11) / (20 * f_top)
     case = load_case(model, [ENGINE], np.ones(11), t)
@@ -182,7 +182,7 @@ def test_bad_recovery_input_names_the_field():
 
 def test_coarse_step_for_kept_modes_warns():
     model = beam(4)
-    system = modal_system(model, 6, [ENGINE])
+    system = modal_system(model, 4, [ENGINE])   # 4 elastic modes
     f_top = system.modes.frequency[-1]
     t = np.arange(12) * (0.7 / f_top)  # w dt = 4.4 > pi
     case = load_case(model, [ENGINE], np.ones(12), t)

@@ -38,12 +38,12 @@ BASE = json.loads((Path(__file__).parent / "data" / "default_vehicle_baseline.js
 RTOL = 1e-9
 
 
-def same(new, old, what):
+def same(new, old, what, rtol=RTOL):
     new, old = np.asarray(new, float), np.asarray(old, float)
     assert new.shape == old.shape, what
     scale = np.max(np.abs(old)) if old.size else 0.0
     err = np.max(np.abs(new - old)) if old.size else 0.0
-    assert err <= RTOL * scale, f"{what}: {err:.3g} > {RTOL:g} x {scale:.3g}"
+    assert err <= rtol * scale, f"{what}: {err:.3g} > {rtol:g} x {scale:.3g}"
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +56,9 @@ def vehicle():
 @pytest.mark.parametrize("key", list(BASE["modes"]))
 def test_modes(vehicle, key):
     config, t = key.split()
-    r = modes_analysis(vehicle, config=config, time=float(t), n_modes=12)
+    # the baseline holds 12 modes in all: 10 elastic in flight (and the rigid pair)
+    r = modes_analysis(vehicle, config=config, time=float(t),
+                       n_modes=10 if config == "flight" else 12)
     old = BASE["modes"][key]
     md = r.modes
     el = md.n_rigid
@@ -110,10 +112,17 @@ def test_thrust(vehicle):
     old = BASE["thrust"]["table"]
     assert [r.spring for r in rows] == [r["spring"] for r in old]
     for case in "ABCD":
+        # Case C is undamped: round-off in the step's exponential is never forgotten and
+        # accumulates over the run. A one-ulp random perturbation of every exponential
+        # moves C's peaks by 2.7e-9 of their scale (A, B, D: below 2e-12), and numpy 2.4 /
+        # scipy 1.17 move them by 1.8e-9 from the baseline's versions; so C compares at
+        # 1e-8, the others at round-off.
+        rtol = 1e-8 if case == "C" else RTOL
         same([r.max_compression[case] for r in rows],
-             [1e3 * r[f"{case}_max_compression_kN"] for r in old], f"thrust {case}")
+             [1e3 * r[f"{case}_max_compression_kN"] for r in old], f"thrust {case}", rtol)
         same([r.max_tension[case] for r in rows],
-             [1e3 * r[f"{case}_max_tension_kN"] for r in old], f"thrust {case} tension")
+             [1e3 * r[f"{case}_max_tension_kN"] for r in old], f"thrust {case} tension",
+             rtol)
     same([r.step_exact for r in rows], [1e3 * r["step_T-W_exact_kN"] for r in old], "step")
 
 

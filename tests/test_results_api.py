@@ -14,7 +14,7 @@ VEHICLE = default_vehicle()
 @pytest.fixture(scope="module")
 def flight():
     cfg = VEHICLE.configuration("flight", 60.0)
-    return cfg, cfg.modes(8)
+    return cfg, cfg.modes(6)
 
 
 def copy(obj):
@@ -31,7 +31,7 @@ def test_reprs_are_summaries_not_arrays(flight):
     assert f"{modes.frequency[-1]:.4g}" in text
     m = repr(cfg.model)
     assert len(m) < 300 and "array" not in m and "12 bays" in m and "4 slosh" in m
-    system = modal_system(cfg.model.free(), 6, [])
+    system = modal_system(cfg.model.free(), 4, [])
     assert repr(system).startswith("ModalSystem(6 modes (2 rigid), 0 load patterns")
 
 
@@ -59,7 +59,7 @@ def test_shared_solutions_cannot_be_edited(flight):
     """Modes are memoized per model (a campaign's cases share them): an edit would
     corrupt every later use, so their arrays are read-only."""
     cfg, modes = flight
-    assert cfg.modes(8) is modes
+    assert cfg.modes(6) is modes
     with pytest.raises(ValueError, match="read-only"):
         modes.deflection[0, 0] = 1.0
     from beams.assembly import assemble_model

@@ -148,10 +148,11 @@ def test_vacuum_vertical_ascent_follows_the_rocket_equation():
 def _reference(drag: Drag, kick_deg: float, kick_time: float) -> list:
     """The default vehicle's ascent in Cartesian components ``(x, z, vx, vz, m)``: thrust
     up before the kick, along the velocity after; the kick turns the velocity vector.
-    Its own sequence of intervals, each a solve_ivp at rtol 1e-12 (it steps over the
-    kinks of C_D(M) and of the atmosphere's layers, which cost it accuracy: 9e-9 at
-    rtol 1e-11, 5e-10 at 1e-12, measured against itself at 1e-13). Returns the
-    ``(t0, t1, dense solution)`` of each interval."""
+    Its own sequence of intervals, each a solve_ivp at rtol 1e-13 (it steps over the
+    kinks of C_D(M) and of the atmosphere's layers, which cost it accuracy: on scipy
+    1.17 its rtol-1e-12 solution is 1.0e-8 rad off this one in flight-path angle by
+    burnout, where the package's ascent at 1e-12, which stops at the kinks, is 1.4e-10
+    off). Returns the ``(t0, t1, dense solution)`` of each interval."""
     air, g = atmosphere_spline(), SI.gravity
     p1, p2 = PHASES
 
@@ -174,8 +175,8 @@ def _reference(drag: Drag, kick_deg: float, kick_time: float) -> list:
         if t0 == p2.ignition:
             y[4] -= p1.dropped_mass
         args = (p.thrust, p.mass_flow, vertical) if p else (0.0, 0.0, vertical)
-        sol = solve_ivp(rhs, (t0, t1), y, method="DOP853", rtol=1e-12,
-                        atol=1e-12 * np.array([1e6, 1e6, 3e3, 3e3, M0]), args=args,
+        sol = solve_ivp(rhs, (t0, t1), y, method="DOP853", rtol=1e-13,
+                        atol=1e-13 * np.array([1e6, 1e6, 3e3, 3e3, M0]), args=args,
                         dense_output=True)
         assert sol.status == 0
         out.append((t0, t1, sol.sol))
@@ -190,8 +191,8 @@ def test_ascent_matches_an_independent_cartesian_integration():
     for t0, t1, sol in _reference(drag, 2.0, 30.0):
         inside = (path.time > t0) & (path.time < t1)
         x, z, vx, vz, m = sol(path.time[inside])
-        # both at rtol 1e-12: each within 1e-9 of its converged solution over the flight
-        # (measured: 5e-10 of each quantity's range, the reference's); 1e-8 asked
+        # the ascent at rtol 1e-12 against the reference at 1e-13: 1.4e-10 rad measured
+        # in flight-path angle (the ascent's integration error); 1e-8 asked
         assert _spread(path.velocity[inside], np.hypot(vx, vz)) < 1e-8
         assert np.max(np.abs(path.flight_path_angle[inside] - np.arctan2(vz, vx))) < 1e-8
         assert _spread(path.altitude[inside], z) < 1e-8

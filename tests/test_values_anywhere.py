@@ -266,7 +266,7 @@ def test_static_axial_condition_is_checked_and_slope_is_rotation_plus_shear_stra
 @pytest.fixture(scope="module")
 def flight():
     cfg = default_vehicle().configuration("flight", 0.0)
-    return cfg, cfg.modes(12)
+    return cfg, cfg.modes(10)   # 10 elastic + the rigid pair
 
 
 def test_default_vehicle_in_flight_between_nodes_matches_a_refined_mesh(flight):
@@ -280,7 +280,7 @@ def test_default_vehicle_in_flight_between_nodes_matches_a_refined_mesh(flight):
     stations = np.array([x[longest] + 0.37 * (x[longest + 1] - x[longest]), 9.1, 14.3])
     fine = cfg.model.refined(8 * cfg.model.elements_per_bay)
     # Configuration.modes takes no stations: the model's modes with its axial condition
-    ref = fine.modes(12, cfg.axial_acceleration, cfg.thrust_station, stations=stations)
+    ref = fine.modes(10, cfg.axial_acceleration, cfg.thrust_station, stations=stations)
     common = [int(np.argmin(np.abs(ref.x - v))) for v in x]
     sign = np.sign(np.einsum("ij,ij->j", modes.deflection, ref.deflection[common]))
     at = [int(np.argmin(np.abs(ref.x - v))) for v in stations]
@@ -358,7 +358,7 @@ def test_sensor_table(flight, tmp_path):
 
 def test_station_values_result():
     model = beam(4)
-    modes = model.modes(3)
+    modes = model.modes(1)   # and the rigid pair: 3 modes
     v = modes.at(3.3, model, what="slope")
     assert isinstance(v, StationValues) and v.quantities == ("slope",)
     assert v.slope.shape == (1, 3) and v.deflection is None

@@ -463,7 +463,7 @@ def launch_release(model: StickModel, loads: LateralLoads, axial_acceleration: f
         _check_schedule(model, supports, schedule)
     stations = loads.stations() + supports
     free = model.free()
-    system = modal_system(free, 2 + n_modes, [loads], stations=supports)
+    system = modal_system(free, n_modes, [loads], stations=supports)
     pre = model.static(loads.forces, loads.moments, loads.distributed, axial_acceleration,
                        thrust_station, stations=stations)
     drag = ReleaseStart("steady wind", pre.vector, pre.moment, pre.shear, True)
@@ -583,7 +583,7 @@ def release_phases(model: StickModel, loads: LateralLoads,
             # as many modes as the free-free phase, rigid-body ones included: the free
             # vehicle's two rigid-body modes are the held one's bounce and rock on the
             # springs (and with every free-free mode kept, every phase keeps all its own)
-            sys = modal_system(m, 2 + n_modes, [loads], stations=stations)
+            sys = modal_system(m, 2 + n_modes - m.n_rigid, [loads], stations=stations)
         st = sys.model.static(loads.forces, loads.moments, loads.distributed,
                               stations=loads.stations() + stations)
         out.append(ReleasePhase(float(start), float(end), keep, sys, st.vector))

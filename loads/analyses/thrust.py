@@ -133,7 +133,7 @@ def release_cases(model: LongitudinalModel, options: ThrustOptions | None = None
     dt = opts.dt
     post = opts.post_release
     if post is None:
-        f1 = damped.chain.modes("free", min(2, damped.chain.n)).frequency[-1]
+        f1 = damped.chain.modes("free", 1).frequency[-1]
         post = 10.0 / f1
     low, mid = opts.low_release, opts.intermediate_release
     undamped = damped.chain.undamped()

@@ -507,7 +507,7 @@ def build(model: StickModel, thrust: float, gimbal: float, condition: FlightCond
     if control is not None and engine is not None:
         patterns += [dict(forces=((x_e, 1.0),)), dict(moments=((x_e, 1.0),))]
         extra += (x_e, control.gyro_station)
-    system = modal_system(model, n_modes + 2, patterns, stations=extra + tuple(stations))
+    system = modal_system(model, n_modes, patterns, stations=extra + tuple(stations))
     md = system.modes
     if md.n_rigid != 2:
         raise ModelError(f"the flight model must be free-free (found {md.n_rigid} "

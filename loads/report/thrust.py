@@ -30,7 +30,7 @@ def thrust_output(study: ReleaseStudy, vehicle: str, out: Path) -> Output:
     files.append(png.path)
     ch = study.model.chain
     on = ch.modes("launcher", min(5, ch.n)).frequency
-    free = ch.modes("free", min(5, ch.n)).frequency[1:]
+    free = ch.modes("free", min(4, ch.n - 1)).frequency[1:]
     fd, fu = figures.scale_of(u, "force", ch.weight, study.model.thrust.full)
     summary = [f"longitudinal analog: {ch.n} nodes, {len(ch.springs)} springs; weight "
                f"{ch.weight / fd:.4g} {fu}, full thrust {study.model.thrust.full / fd:.4g} "

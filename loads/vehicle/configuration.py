@@ -75,12 +75,14 @@ class Configuration:
     mass: float
     slosh_frequency: dict[str, float] = field(default_factory=dict)
 
-    def modes(self, n: int = ModesOptions().n_modes, stations=()) -> Modes:
-        """The lowest ``n`` modes of this configuration (rigid-body modes included and
-        first), axial load included; ``stations`` adds mesh nodes (as
+    def modes(self, n: int = ModesOptions().n_modes, stations=(), kinds=None) -> Modes:
+        """The rigid-body modes (first, not counted: two in flight, none on the launcher)
+        and the lowest ``n`` elastic modes of this configuration (of ``kinds``, e.g.
+        ``("bending",)``), axial load included; ``stations`` adds mesh nodes (as
         :meth:`beams.StickModel.modes`)."""
         return self.model.modes(n, axial_acceleration=self.axial_acceleration,
-                                thrust_station=self.thrust_station, stations=stations)
+                                thrust_station=self.thrust_station, stations=stations,
+                                kinds=kinds)
 
     def matrices(self) -> ModelMatrices:
         """M, K (the axial load's geometric stiffness and the follower thrust included)

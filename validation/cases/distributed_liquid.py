@@ -76,17 +76,16 @@ def vehicle_history(times: np.ndarray) -> dict[str, np.ndarray]:
         rows = []
         for t in times:
             cfg = v.configuration("flight", float(t))
-            md = cfg.modes(5 + len(cfg.model.slosh))
-            kind = np.array(md.kind)
-            rows.append(md.frequency[kind == "bending"][:3])
+            md = cfg.modes(3, kinds="bending")
+            rows.append(md.frequency[md.n_rigid:])
         out[how] = np.array(rows)
     return out
 
 
 def elastic(model: StickModel, n: int = 3) -> np.ndarray:
     """First ``n`` bending frequencies (Hz) of a free-free model."""
-    md = model.modes(n + 2 + len(model.slosh))
-    return md.frequency[np.array(md.kind) == "bending"][:n]
+    md = model.modes(n, kinds="bending")
+    return md.frequency[md.n_rigid:]
 
 
 def release_truncation(liquid: str, counts=(10, 20, 45)) -> list[float]:

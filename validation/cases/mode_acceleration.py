@@ -36,7 +36,7 @@ def run(fast: bool = False, figures: Path | None = None) -> Section:
     gimbal = vehicle.stage_at(0.0).gimbal
     engine = dict(forces=[(gimbal, SIDE_FORCE)])
     n_dof = assemble_model(model, (gimbal,)).n_dof
-    system = modal_system(model, n_dof, [engine])  # every mode: the exact reference
+    system = modal_system(model, n_dof - model.n_rigid, [engine])  # every mode: exact
     md = system.modes
     duration = 0.25 if fast else 0.6
     t = np.arange(0.0, duration, 2.5e-4)

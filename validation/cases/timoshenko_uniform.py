@@ -26,7 +26,7 @@ def fe_omega(bc: str, L: float, n: int, **overrides) -> np.ndarray:
         m = m.clamp(0.0)
     elif bc == "pinned-pinned":
         m = m.pin(0.0).pin(L)
-    md = m.modes(6 + (2 if bc == "free-free" else 0))
+    md = m.modes(6)
     return md.omega[md.n_rigid:]
 
 
