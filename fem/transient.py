@@ -79,6 +79,17 @@ Measured on one core (a shared machine, so +-50 %), set-up + 10,000 steps: 3 mod
 :class:`ModalTransient` (``O(n)`` per step) stays the default for classical damping:
 for ``C = diag(c)`` both give the same response to round-off.
 
+A non-symmetric stiffness can couple the modes too: under a follower thrust the
+rigid-body pair obeys ``q_r'' + A q_r = p_r`` with the nilpotent ``A = Y_r^T K X_r``
+(rotation drives translation; :attr:`fem.eigen.EigenSolution.rigid_coupling`). The
+same solver takes it as a stiffness coupling ``G`` (keyword ``coupling``):
+``q'' + C q' + (W^2 + G) q = p``, in the stiffness block of ``A``, balanced as
+``W^2`` is (entry ``-h^2 G_ij / s_j``: ``h`` from the scaled velocity ``h q'_i``,
+``h`` from time in steps, ``1 / s_j`` from the scaled displacement ``s_j q_j``). ``G``
+need not be symmetric or definite: the pair's defective block gives the polynomial
+growth (``q_t ~ t^4`` under a constant couple) exactly, since the exponential needs no
+eigenvectors.
+
 Direct integration
 ------------------
 :func:`newmark` integrates ``M x'' + C x' + K x = F`` of the whole model with the
@@ -200,11 +211,11 @@ class ModalTransient:
     Notes
     -----
     The equations must be uncoupled: rigid-body modes coupled by a follower thrust
-    (:attr:`fem.eigen.EigenSolution.rigid_coupling` non-zero) are outside this solver,
-    and so is a damping matrix that is not diagonal in the modes
-    (:class:`CoupledModalTransient`). :meth:`solve` holds three arrays of the force's size
-    (``q``, ``q'``, ``q''``; the force is copied time-major and becomes ``q''`` in place):
-    2.4 GB for 1,000 modes by 100,000 steps.
+    (:attr:`fem.eigen.EigenSolution.rigid_coupling` non-zero) and a damping matrix that
+    is not diagonal in the modes are outside this solver (:class:`CoupledModalTransient`
+    takes both). :meth:`solve` holds three arrays of the force's size (``q``, ``q'``,
+    ``q''``; the force is copied time-major and becomes ``q''`` in place): 2.4 GB for
+    1,000 modes by 100,000 steps.
 
     Examples
     --------
@@ -308,12 +319,14 @@ def solve_modal(
 
 @dataclass(frozen=True, eq=False)
 class CoupledModalTransient:
-    """Set-up-once exact solver for modes coupled by damping, ``q'' + C q' + W^2 q = p(t)``.
+    """Set-up-once exact solver for coupled modes, ``q'' + C q' + (W^2 + G) q = p(t)``.
 
     The first-order-hold recurrence of :class:`ModalTransient` for the whole state
     ``x = [q_1..q_n, q'_1..q'_n]`` (see the module docstring, "Modes coupled by
     damping"): exact, up to round-off, for forces linear between the samples, for any
-    symmetric semidefinite ``C``, rigid-body modes included.
+    symmetric semidefinite ``C``, rigid-body modes included. With ``coupling`` ``G``
+    the equations are ``q'' + C q' + (W^2 + G) q = p`` (a non-symmetric stiffness: the
+    rigid-body pair under a follower thrust).
 
     Parameters
     ----------
@@ -328,11 +341,18 @@ class CoupledModalTransient:
         are refused; the symmetric part is used.
     dt : float
         Sample spacing ``h`` (s) of the forces, > 0.
+    coupling : array_like, shape (n_modes, n_modes), optional, keyword-only
+        Modal stiffness coupling ``G`` (1/s^2) added to ``W^2``: any finite real matrix
+        (a follower load is not conservative, so neither symmetry nor definiteness is
+        asked; a growing solution is integrated as exactly as a decaying one). Default
+        none: the behaviour without it is unchanged.
 
     Attributes
     ----------
     damping : ndarray, shape (n_modes, n_modes)
         The symmetric part of the matrix given.
+    coupling : ndarray, shape (n_modes, n_modes), or None
+        ``G`` as given; None when none was given.
     transition : ndarray, shape (2 n_modes, 2 n_modes)
         ``Phi = exp(A dt)`` on ``[q, q']`` (all displacements first).
     load_start, load_end : ndarray, shape (2 n_modes, n_modes)
@@ -342,7 +362,7 @@ class CoupledModalTransient:
     ------
     InputError
         A bad ``omega`` or ``dt``; ``damping`` of the wrong shape, not finite, not
-        symmetric or not semidefinite.
+        symmetric or not semidefinite; ``coupling`` of the wrong shape or not finite.
 
     Warns
     -----
@@ -371,11 +391,21 @@ class CoupledModalTransient:
     (2, 101)
     >>> bool(np.allclose(res.qdd, 1 - C @ res.qd - np.diag([0.0, 9.0]) @ res.q))
     True
+
+    A rigid-body pair coupled by a follower thrust, ``q_t'' + g q_r = 0``,
+    ``q_r'' = 1`` (a unit couple): ``q_r = t^2 / 2``, ``q_t = -g t^4 / 24``.
+
+    >>> G = np.array([[0.0, 2.0], [0.0, 0.0]])
+    >>> solver = CoupledModalTransient(np.zeros(2), np.zeros((2, 2)), 0.1, coupling=G)
+    >>> res = solver.solve(np.vstack([np.zeros(11), np.ones(11)]))
+    >>> bool(np.allclose(res.q[0], -2.0 * res.t**4 / 24, rtol=1e-12, atol=0))
+    True
     """
 
     omega: np.ndarray
     damping: np.ndarray
     dt: float
+    coupling: np.ndarray | None = field(default=None, kw_only=True)
     transition: np.ndarray = field(init=False, repr=False)
     load_start: np.ndarray = field(init=False, repr=False)
     load_end: np.ndarray = field(init=False, repr=False)
@@ -384,11 +414,13 @@ class CoupledModalTransient:
         omega = _nonnegative_vector("omega", self.omega)
         damping = _damping_matrix(self.damping, omega.size)
         dt = positive("dt", self.dt)
+        coupling = _coupling_matrix(self.coupling, omega.size)
         _warn_above_nyquist(omega, dt, stacklevel=4)
-        transition, load_start, load_end = _coupled_step_coefficients(omega, damping, dt)
+        transition, load_start, load_end = _coupled_step_coefficients(omega, damping, dt,
+                                                                      coupling)
         for name, value in (
-            ("omega", omega), ("damping", damping), ("dt", dt), ("transition", transition),
-            ("load_start", load_start), ("load_end", load_end),
+            ("omega", omega), ("damping", damping), ("dt", dt), ("coupling", coupling),
+            ("transition", transition), ("load_start", load_start), ("load_end", load_end),
         ):
             object.__setattr__(self, name, value)
 
@@ -403,7 +435,7 @@ class CoupledModalTransient:
         """Response to modal forces sampled at ``t_k = k dt``, linear in between.
 
         Parameters and result as :meth:`ModalTransient.solve`; ``q''`` at the samples is
-        ``p - C q' - W^2 q``.
+        ``p - C q' - (W^2 + G) q``.
         """
         n = self.n_modes
         p = _modal_forces(force, n)
@@ -411,6 +443,8 @@ class CoupledModalTransient:
         x = _blocked_dense_recurrence(self, p, x0)
         q, qd = x[:, :n], x[:, n:]
         qdd = p.T - q * self.omega**2 - qd @ self.damping  # C symmetric: (C q')^T
+        if self.coupling is not None and np.any(self.coupling):
+            qdd -= q @ self.coupling.T
         t = np.arange(p.shape[1]) * self.dt
         return ModalResponse(t=t, q=q.T, qd=qd.T, qdd=qdd.T)
 
@@ -589,13 +623,14 @@ def _add_product(out: np.ndarray, a: np.ndarray, b: np.ndarray, tmp: np.ndarray)
 
 
 def _coupled_step_coefficients(
-    omega: np.ndarray, damping: np.ndarray, dt: float
+    omega: np.ndarray, damping: np.ndarray, dt: float, coupling: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``Phi`` (2n, 2n), ``G_s``, ``G_e`` (2n, n) from one ``4n x 4n`` exponential.
 
     The balanced coordinates of :func:`_step_coefficients`, mode by mode
     (``z = [s q, h q']``, input ``h^2 p / s``); the velocity block is ``-C h`` with no
-    further scaling because every velocity carries the same factor ``h``.
+    further scaling because every velocity carries the same factor ``h``; a stiffness
+    coupling ``G`` enters the stiffness block as ``-h^2 G_ij / s_j``, as ``W^2`` does.
     """
     n = omega.size
     i = np.arange(n)
@@ -604,6 +639,8 @@ def _coupled_step_coefficients(
     Z = np.zeros((4 * n, 4 * n))
     Z[i, n + i] = s
     Z[n + i, i] = -big_w**2 / s
+    if coupling is not None:
+        Z[n : 2 * n, :n] -= dt**2 * coupling / s[None, :]
     Z[n : 2 * n, n : 2 * n] = -dt * damping
     Z[n + i, 2 * n + i] = s
     Z[2 * n + i, 3 * n + i] = 1.0
@@ -853,6 +890,17 @@ def _damping_matrix(value: Any, n: int) -> np.ndarray:
         raise InputError("damping", f"smallest eigenvalue {eigenvalues[0]:.3g}",
                          "must be positive semidefinite (a damper only dissipates energy)")
     return C
+
+
+def _coupling_matrix(value: Any, n: int) -> np.ndarray | None:
+    """A modal stiffness coupling (n, n), finite; None stays None."""
+    if value is None:
+        return None
+    G = finite_array("coupling", value)
+    if G.shape != (n, n):
+        raise InputError("coupling", G.shape,
+                         f"must have shape ({n}, {n}): one row and column per mode")
+    return G
 
 
 def _modal_forces(force: Any, n: int) -> np.ndarray:

@@ -8,7 +8,7 @@ import pytest
 from beams import StickModel
 from beams.assembly import assemble_model
 from fem import CoarseStepWarning
-from fem.errors import InputError, ModelError
+from fem.errors import InputError
 from loads.response.recovery import direct, integrate, load_case, modal_system, recover
 from validation.reference.state_space import state_space_moments
 
@@ -188,9 +188,3 @@ def test_coarse_step_for_kept_modes_warns():
     case = load_case(model, [ENGINE], np.ones(12), t)
     with pytest.warns(CoarseStepWarning):
         integrate(system, case, 0.02)
-
-
-def test_follower_thrust_modes_are_refused():
-    model = beam(4)
-    with pytest.raises(ModelError, match="follower"):
-        modal_system(model, 6, [ENGINE], axial_acceleration=5.0, thrust_station=L)

@@ -32,7 +32,41 @@ recovers its loads the same way so that the two solutions are comparable.
 
 Rigid-body coordinates carry no section loads of their own: their inertia enters through
 ``M_s`` (mode acceleration) or through the elastic modes' quasi-static response (mode
-displacement). Follower-thrust modes, whose rigid-body pair is coupled, are refused.
+displacement). Under a follower thrust one does (below).
+
+Follower thrust: the non-symmetric case
+---------------------------------------
+A follower thrust makes ``K`` non-symmetric (:mod:`beams.axial`): right vectors ``X``,
+``K X = M X S``; left vectors ``Y``, ``Y^T M X = I``; so ``Y^T K X = S =
+blockdiag(A, Lambda)``. ``Lambda`` is diagonal on the elastic block; ``A`` (2 x 2, the
+rigid pair) is strictly upper triangular, rotation driving translation (the tilted
+thrust pushes sideways): defective, at zero frequency. The off-diagonal blocks vanish:
+``G = Y_r^T M X_e`` obeys ``A G = G Lambda``, whose only solution is ``G = 0`` (``A``
+nilpotent, ``Lambda > 0``); ``Y_e^T M X_r = 0`` alike. With ``x = X q`` and the damping
+``C = M X_e diag(2 zeta w) Y_e^T M`` (``Y^T C X = blockdiag(0, diag(2 zeta w))``: what
+:func:`direct` uses, so that both model one structure) the modal equations are
+
+.. math::  q_r'' + A q_r = Y_r^T F, \qquad q_e'' + 2 \zeta w q_e' + w^2 q_e = Y_e^T F:
+
+the elastic modes stay uncoupled, and the rigid coordinates do not drive them; the
+rigid pair is integrated exactly as one block (:class:`fem.transient.CoupledModalTransient`
+with ``coupling=A``). They do carry section loads now: a rigid rotation ``theta`` tilts
+the axial load, ``P theta`` of lateral force in fixed axes (the shear convention of
+:mod:`beams.conventions`), so the rigid modes' loads ``m_r q_r`` (shear; their moment is
+round-off) join both recoveries.
+
+The pseudostatic part follows from the identity with every mode kept: ``M^-1 = X Y^T``,
+so the exact loads are ``k x + m a* - f = m q + m_el X Y^T F - f`` (``m = k X - m_el X
+S`` the modal loads). Putting the elastic equations in for ``q_e`` leaves mode
+acceleration with ``M_s = k x_s + m_el X_r alpha - f``, ``x_s = X_e Lambda^-1 Y_e^T F``,
+``alpha = Y_r^T F``. This solves ``K x_s + M X_r alpha = F``, the balance of
+:meth:`StickModel.static`'s inertia relief, but with the *left* mean axes
+``Y_r^T M x_s = 0`` where the static solution ``x_b`` has ``X_r^T M x_b = 0`` (the right
+elastic vectors are not M-orthogonal to the rigid ones here). They differ by a rigid
+motion, ``x_s = x_b - X_r beta`` with ``beta = Y_r^T M x_b`` (and ``alpha = alpha_b +
+A beta``), so :func:`modal_system` subtracts ``m_r beta`` from the static solution's
+loads. For a symmetric ``K``, ``beta = 0``: the supported and thrust-free cases are
+unchanged.
 
 Peaks between samples
 ---------------------
@@ -40,7 +74,9 @@ Both recoveries are linear in the elastic state ``[q, q']`` and the load histori
 ``g``: with ``q'' = p - 2 zeta w q' - w^2 q`` (the equation of motion),
 ``(q'' + 2 zeta w q') / w^2 = p / w^2 - q``, so mode acceleration is
 ``M = sum m_n q_n + (M_s - sum m_n f_n / w_n^2) g`` (``f_n`` the modal force per unit
-history) and mode displacement ``sum m_n q_n``. The modal solution is exact between
+history) and mode displacement ``sum m_n q_n``. Under a follower thrust the state is
+``[q_r, q_e, q_r', q_e']``, with the rigid pair's ``A`` in the state matrix and its
+loads ``m_r q_r`` in both maps. The modal solution is exact between
 samples for histories linear between them, so :meth:`TransientLoads.peak_moment` reports
 the true peak of that continuous moment (:mod:`fem.peaks`), not the largest sample
 (which misses a crest by up to ``1 - cos(pi / 20)`` = 1.2 % at 20 samples per period).
@@ -49,9 +85,10 @@ A direct (Newmark) solution has no such description: its peaks are the samples'.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+from scipy import sparse
 
 from beams.assembly import Assembled, assemble_model
 from beams.axial import axial_condition
@@ -70,7 +107,7 @@ from fem.peaks import (
     combine,
     sampled_extremes,
 )
-from fem.transient import uniform_step
+from fem.transient import CoupledModalTransient, uniform_step
 
 METHODS = ("mode_acceleration", "mode_displacement")
 
@@ -135,6 +172,9 @@ class ModalSystem:
     axial_acceleration, thrust_station : the axial condition of modes and statics
     assembled : the model assembled on the modes' mesh (no axial load), for projections
         and the direct check
+    rigid_coupling : (n_rigid, n_rigid) ``A = Y_r^T K X_r`` (1/s^2), the modal stiffness
+        of the rigid-body pair under a follower thrust (rotation drives translation);
+        empty when the modes are not follower modes (rigid coordinates not integrated)
     """
 
     modes: Modes
@@ -146,6 +186,7 @@ class ModalSystem:
     assembled: Assembled
     axial_acceleration: float = 0.0
     thrust_station: float | None = None
+    rigid_coupling: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     # ==: by value, arrays included (the generated one raises on arrays)
     __eq__ = dataclass_eq
@@ -163,18 +204,30 @@ class ModalSystem:
 
 def modal_system(model: StickModel, n_modes: int, patterns, axial_acceleration: float = 0.0,
                  thrust_station: float | None = None, stations=()) -> ModalSystem:
-    """Solve ``n_modes`` modes (rigid included) and the pseudostatic response of each
-    pattern on one mesh (nodes at every load station and at ``stations``)."""
+    """Solve the modes (the rigid-body ones and ``n_modes`` elastic ones, as
+    :meth:`StickModel.modes` counts them; ``modes.n``, ``modes.n_rigid`` and
+    :attr:`ModalSystem.elastic` give the counts) and the
+    pseudostatic response of each pattern on one mesh (nodes at every load station and
+    at ``stations``).
+
+    A free model under axial acceleration (``thrust_station`` the gimbal) has follower
+    modes: the modal forces are then taken with the left vectors, the static loads are
+    moved to the left mean axes and the rigid pair's coupling ``A`` is kept (module
+    docstring, "Follower thrust")."""
     pats = tuple(p if isinstance(p, LateralLoads) else checked(model, **p) for p in patterns)
     extra = tuple(x for p in pats for x in p.stations()) + tuple(stations)
     modes = model.modes(n_modes, axial_acceleration, thrust_station, stations=extra)
-    if modes.follower:
-        raise ModelError("follower-thrust modes couple the rigid-body pair: the uncoupled "
-                         "modal transient does not apply; solve the modes without the "
-                         "axial load (seed 001 sec. 5.2 drops it) or use a direct solution")
     asm = assemble_model(model, extra + ((thrust_station,) if thrust_station is not None
                                          else ()))
     _same_mesh(modes.x, asm.mesh.x, "assembled model")
+    r = modes.n_rigid
+    coupling = np.zeros((0, 0))
+    if modes.follower:
+        K, _ = _stiffness(model, asm, float(axial_acceleration), thrust_station)
+        # the diagonal and lower entries are round-off (zero in exact arithmetic: the
+        # pair stays at zero frequency, translation drives nothing), dropped as
+        # fem.eigen drops them for the left vectors
+        coupling = np.triu(modes.left_vectors[:, :r].T @ (K @ modes.vectors[:, :r]), 1)
     p = np.empty((modes.n, len(pats)))
     sm, ss = [], []
     for k, pat in enumerate(pats):
@@ -183,15 +236,60 @@ def modal_system(model: StickModel, n_modes: int, patterns, axial_acceleration: 
         st = model.static(pat.forces, pat.moments, pat.distributed, axial_acceleration,
                           thrust_station, stations=extra)
         _same_mesh(modes.x, st.x, "static solution")
-        sm.append(st.moment)
-        ss.append(st.shear)
+        moment, shear = st.moment, st.shear
+        if modes.follower:
+            # x_s = x_b - X_r beta: the left mean axes of mode acceleration
+            beta = modes.left_vectors[:, :r].T @ (asm.mass @ st.vector)
+            moment = moment - modes.moment[:, :, :r] @ beta
+            shear = shear - modes.shear[:, :, :r] @ beta
+        sm.append(moment)
+        ss.append(shear)
     shape = modes.moment.shape[:2] + (0,)
     return ModalSystem(
         modes=modes, model=model, patterns=pats, modal_force=p,
         static_moment=np.stack(sm, axis=-1) if sm else np.zeros(shape),
         static_shear=np.stack(ss, axis=-1) if ss else np.zeros(shape), assembled=asm,
         axial_acceleration=float(axial_acceleration), thrust_station=thrust_station,
+        rigid_coupling=coupling,
     )
+
+
+def _stiffness(model: StickModel, asm: Assembled, a: float, thrust_station: float | None
+               ) -> tuple[sparse.csr_array, np.ndarray]:
+    """The stiffness (supports and axial load included; non-symmetric under a follower
+    thrust) and the element stiffnesses for load recovery."""
+    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
+    k_el = asm.k_element
+    if a != 0.0:
+        n_rigid = surviving_rigid_modes(asm.rigid_body, asm.supports).shape[1]
+        axial = axial_condition(model, asm, a, thrust_station, n_rigid)
+        K, k_el = K + axial.stiffness, k_el + axial.k_element
+    return sparse.csr_array(K), k_el
+
+
+# Y^T M X = I holds to ~1e-13 for solved modes (fem.eigen); left vectors that are
+# missing (the right ones in their place) or from another solution miss it by O(1).
+_BIORTHOGONALITY_TOL = 1e-6
+
+
+def _check_follower(system: ModalSystem) -> None:
+    """A follower system's left vectors and rigid coupling, as modal_system makes them."""
+    md, asm = system.modes, system.assembled
+    _same_mesh(md.x, asm.mesh.x, "assembled model")
+    Y = np.asarray(md.left_vectors)
+    if Y.shape != md.vectors.shape:
+        raise InputError("modes.left_vectors", Y.shape,
+                         f"must match the right vectors {md.vectors.shape} (follower modes)")
+    error = float(np.abs(Y.T @ (asm.mass @ md.vectors) - np.eye(md.n)).max())
+    if not error <= _BIORTHOGONALITY_TOL:
+        raise InputError("modes.left_vectors", f"max |Y^T M X - I| = {error:.3g}",
+                         "must be biorthonormal to the right vectors (follower modes "
+                         "need their own left vectors)")
+    r = md.n_rigid
+    if system.rigid_coupling.shape != (r, r):
+        raise InputError("rigid_coupling", system.rigid_coupling.shape,
+                         f"must be ({r}, {r}) for follower modes: build the system with "
+                         "modal_system")
 
 
 def _same_mesh(a: np.ndarray, b: np.ndarray, what: str) -> None:
@@ -203,10 +301,11 @@ def _same_mesh(a: np.ndarray, b: np.ndarray, what: str) -> None:
 @dataclass(frozen=True, eq=False)
 class LoadPiece:
     """The section loads of a stretch of a transient at every time, not only at the
-    samples: the exact modal solution (elastic state ``[q, q']``, load histories as
-    inputs) and the linear maps from it to the moment and the shear (each with leading
-    shape (n_elements, 2)). A transient whose modes change (a sequential release) has
-    one piece per phase."""
+    samples: the exact modal solution (elastic state ``[q, q']``; ``[q_r, q_e, q_r',
+    q_e']`` with the rigid pair under a follower thrust; load histories as inputs) and
+    the linear maps from it to the moment and the shear (each with leading shape
+    (n_elements, 2)). A transient whose modes change (a sequential release) has one
+    piece per phase."""
 
     history: HeldHistory
     moment: OutputMap
@@ -296,9 +395,12 @@ def _element_end(element_x: np.ndarray, station: float) -> tuple[int, int]:
 
 @dataclass(frozen=True)
 class ModalHistory:
-    """Elastic modal coordinates of a transient (rigid-body modes left out).
+    """Modal coordinates of a transient: the elastic ones, and the rigid-body ones where
+    they carry section loads (follower thrust).
 
     q, qd, qdd : (n_elastic, n_steps); zeta : (n_elastic,) damping ratios used
+    q_rigid, qd_rigid, qdd_rigid : (n_rigid, n_steps) the rigid-body pair under a
+        follower thrust; None otherwise (left out: they carry no section loads)
     """
 
     t: np.ndarray
@@ -306,6 +408,9 @@ class ModalHistory:
     qd: np.ndarray
     qdd: np.ndarray
     zeta: np.ndarray
+    q_rigid: np.ndarray | None = None
+    qd_rigid: np.ndarray | None = None
+    qdd_rigid: np.ndarray | None = None
 
 
 def _check_case(system: ModalSystem, case: LoadCase) -> None:
@@ -317,19 +422,43 @@ def _check_case(system: ModalSystem, case: LoadCase) -> None:
 def integrate(system: ModalSystem, case: LoadCase, zeta, q0=None, v0=None) -> ModalHistory:
     """Exact modal transient of the elastic modes (first-order hold on the load
     histories, :func:`fem.solve_modal`). ``zeta``: a ratio or one per elastic mode;
-    ``q0``, ``v0``: initial elastic modal coordinates (default rest)."""
+    ``q0``, ``v0``: initial elastic modal coordinates (default rest). Under a follower
+    thrust the rigid-body pair, coupled by ``A``, is integrated too, from rest and
+    undamped, as one exact block."""
     _check_case(system, case)
+    if system.modes.follower:
+        _check_follower(system)
     el = system.elastic
     n_el = el.stop - el.start
     z = np.broadcast_to(np.asarray(zeta, float), (n_el,)).copy()
     force = system.modal_force[el] @ case.histories
     res = solve_modal(system.modes.omega[el], z, force, case.dt, q0, v0)
-    return ModalHistory(t=res.t, q=res.q, qd=res.qd, qdd=res.qdd, zeta=z)
+    if not system.modes.follower:
+        return ModalHistory(t=res.t, q=res.q, qd=res.qd, qdd=res.qdd, zeta=z)
+    r = system.modes.n_rigid
+    rigid = CoupledModalTransient(np.zeros(r), np.zeros((r, r)), case.dt,
+                                  coupling=system.rigid_coupling
+                                  ).solve(system.modal_force[:r] @ case.histories)
+    return ModalHistory(t=res.t, q=res.q, qd=res.qd, qdd=res.qdd, zeta=z,
+                        q_rigid=rigid.q, qd_rigid=rigid.qd, qdd_rigid=rigid.qdd)
+
+
+def _rigid_history(system: ModalSystem, history: ModalHistory) -> tuple[np.ndarray, np.ndarray]:
+    """``q_r``, ``q_r'`` of a follower system's history, checked."""
+    r, n_t = system.modes.n_rigid, history.q.shape[1]
+    q, qd = history.q_rigid, history.qd_rigid
+    if q is None or qd is None or np.shape(q) != (r, n_t) or np.shape(qd) != (r, n_t):
+        raise InputError("history.q_rigid", None if q is None else np.shape(q),
+                         f"must be ({r}, {n_t}): follower modes need the rigid-body "
+                         "coordinates; integrate the history with integrate()")
+    return np.asarray(q), np.asarray(qd)
 
 
 def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
             method: str = "mode_acceleration", n_modes: int | None = None) -> TransientLoads:
-    """Section loads from the first ``n_modes`` elastic modes (default: all solved)."""
+    """Section loads from the first ``n_modes`` elastic modes (default: all solved);
+    under a follower thrust with the rigid pair's loads ``m_r q_r`` too (``history``
+    from :func:`integrate`, which carries them)."""
     if method not in METHODS:
         raise InputError("method", method, f"must be one of {METHODS}")
     md = system.modes
@@ -338,6 +467,8 @@ def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
     n = n_avail if n_modes is None else int(n_modes)
     if not 0 <= n <= n_avail:
         raise InputError("n_modes", n_modes, f"must lie in [0, {n_avail}] elastic modes")
+    # checked before any work: a follower history must carry the rigid pair
+    q_r = _rigid_history(system, history)[0] if md.follower else None
     keep = slice(el.start, el.start + n)
     m_n, v_n = md.moment[:, :, keep], md.shear[:, :, keep]
     if method == "mode_displacement":
@@ -347,6 +478,10 @@ def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
         c = acceleration_terms(system, history, n)
         m_s, v_s = pseudostatic(system, case)
         moment, shear = m_s - m_n @ c, v_s - v_n @ c
+    if q_r is not None:  # the rigid pair's loads (module docstring, "Follower thrust")
+        r = md.n_rigid
+        moment = moment + md.moment[:, :, :r] @ q_r
+        shear = shear + md.shear[:, :, :r] @ q_r
     piece = LoadPiece(held_history(system, case, history), *load_maps(system, n, method))
     return TransientLoads(t=history.t, element_x=md.element_x, moment=moment, shear=shear,
                           method=method, n_modes=n, exact=(piece,))
@@ -355,21 +490,36 @@ def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
 def held_history(system: ModalSystem, case: LoadCase, history: ModalHistory) -> HeldHistory:
     """The elastic modal solution of ``case`` at every time (:mod:`fem.peaks`): state
     ``[q, q']`` of the elastic modes, inputs the case's load histories (linear between
-    samples), as :func:`integrate` solved it."""
+    samples), as :func:`integrate` solved it. Under a follower thrust the state is
+    ``[q_r, q_e, q_r', q_e']`` with the rigid pair coupled by ``A``."""
     _check_case(system, case)
-    el = system.elastic
-    held = FirstOrderHold.modal(system.modes.omega[el], history.zeta,
-                                system.modal_force[el], case.dt)
-    return HeldHistory(held, np.vstack([history.q, history.qd]), case.histories,
+    md, el = system.modes, system.elastic
+    if not md.follower:
+        held = FirstOrderHold.modal(md.omega[el], history.zeta,
+                                    system.modal_force[el], case.dt)
+        return HeldHistory(held, np.vstack([history.q, history.qd]), case.histories,
+                           float(history.t[0]))
+    _check_follower(system)
+    q_r, qd_r = _rigid_history(system, history)
+    n, r = md.n, md.n_rigid
+    stiffness = np.zeros((n, n))
+    stiffness[:r, :r] = system.rigid_coupling
+    stiffness[el, el] = np.diag(md.omega[el] ** 2)
+    damping = np.zeros((n, n))
+    damping[el, el] = np.diag(2 * history.zeta * md.omega[el])
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-stiffness, -damping]])
+    B = np.vstack([np.zeros_like(system.modal_force), system.modal_force])
+    state = np.vstack([q_r, history.q, qd_r, history.qd])
+    return HeldHistory(FirstOrderHold(A, B, case.dt), state, case.histories,
                        float(history.t[0]))
 
 
 def load_maps(system: ModalSystem, n_modes: int | None = None,
               method: str = "mode_acceleration") -> tuple[OutputMap, OutputMap]:
-    """Moment and shear (leading shape (n_elements, 2)) as linear maps of the state
-    ``[q, q']`` of :func:`held_history` and the load histories, with the first
-    ``n_modes`` elastic modes (all by default); see "Peaks between samples" in the
-    module docstring."""
+    """Moment and shear (leading shape (n_elements, 2)) as linear maps of the state of
+    :func:`held_history` (``[q, q']``; ``[q_r, q_e, q_r', q_e']`` for follower modes)
+    and the load histories, with the first ``n_modes`` elastic modes (all by default);
+    see "Peaks between samples" in the module docstring."""
     if method not in METHODS:
         raise InputError("method", method, f"must be one of {METHODS}")
     md, el = system.modes, system.elastic
@@ -379,11 +529,15 @@ def load_maps(system: ModalSystem, n_modes: int | None = None,
         raise InputError("n_modes", n_modes, f"must lie in [0, {n_el}] elastic modes")
     keep = np.arange(n_el) < n
     w2 = system.modes.omega[el] ** 2
+    r = md.n_rigid if md.follower else 0  # follower: state [q_r, q_e, q_r', q_e']
     out = []
-    for modal, static in ((md.moment[:, :, el], system.static_moment),
-                          (md.shear[:, :, el], system.static_shear)):
+    for modal, static, rigid in ((md.moment[:, :, el], system.static_moment,
+                                  md.moment[:, :, :r]),
+                                 (md.shear[:, :, el], system.static_shear,
+                                  md.shear[:, :, :r])):
         kept = modal * keep
-        C = np.concatenate([kept, np.zeros_like(kept)], axis=-1)
+        states = np.concatenate([rigid, kept], axis=-1)  # no rigid columns unless follower
+        C = np.concatenate([states, np.zeros_like(states)], axis=-1)
         if method == "mode_displacement":
             out.append(OutputMap(C))
         else:
@@ -413,24 +567,26 @@ def direct(system: ModalSystem, case: LoadCase, zeta, x0=None, v0=None) -> Trans
     average acceleration), for checking the modal solution.
 
     Damping is the modal damping of the system's elastic modes,
-    ``C = M Phi diag(2 zeta w) Phi^T M`` (modes not solved stay undamped), so that the
-    two solutions model the same structure. Section loads are the element-end forces
-    ``k d + m a - f`` in equilibrium, as the modal loads are. ``x0``, ``v0``: initial DOF
-    vectors (default rest). Newmark's period error ``(w dt)^2 / 12`` sets the step.
+    ``C = M X diag(2 zeta w) Y^T M`` over the elastic modes (``Y = X`` unless the modes
+    are follower modes; modes not solved stay undamped), so that ``Y^T C X`` is the
+    modal solution's ``diag(2 zeta w)`` and the two solutions model the same structure.
+    The stiffness carries the axial load (non-symmetric under a follower thrust; the
+    Newmark step is an LU solve, which does not need symmetry). Section loads are the
+    element-end forces ``k d + m a - f`` in equilibrium, as the modal loads are. ``x0``,
+    ``v0``: initial DOF vectors (default rest). Newmark's period error
+    ``(w dt)^2 / 12`` sets the step.
     """
     _check_case(system, case)
     md, model, asm = system.modes, system.model, system.assembled
-    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
-    k_el = asm.k_element
-    if system.axial_acceleration != 0.0:
-        n_rigid = surviving_rigid_modes(asm.rigid_body, asm.supports).shape[1]
-        axial = axial_condition(model, asm, system.axial_acceleration, system.thrust_station,
-                                n_rigid)
-        K, k_el = K + axial.stiffness, k_el + axial.k_element
+    _same_mesh(md.x, asm.mesh.x, "assembled model")
+    if md.follower:
+        _check_follower(system)
+    K, k_el = _stiffness(model, asm, system.axial_acceleration, system.thrust_station)
     el = system.elastic
     z = np.broadcast_to(np.asarray(zeta, float), (el.stop - el.start,))
     MX = asm.mass @ md.vectors[:, el]
-    C = (MX * (2 * z * md.omega[el])) @ MX.T
+    MY = asm.mass @ md.left_vectors[:, el] if md.follower else MX
+    C = (MX * (2 * z * md.omega[el])) @ MY.T
     free = asm.supports.free_dofs(asm.n_dof)
     loads = [load_vectors(asm, p) for p in case.patterns]
     F = np.asarray(sum(f[:, None] * g for (f, _), g in zip(loads, case.histories)), float)
