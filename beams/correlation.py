@@ -134,7 +134,7 @@ from beams.model import StickModel
 from fem import checks
 from fem.compare import dataclass_eq, read_only
 from fem.errors import InputError, ModelError
-from fem.export import write_table_csv
+from fem.export import to_frame, write_table_csv
 
 if TYPE_CHECKING:
     from beams.modes import Modes
@@ -356,6 +356,11 @@ class ModeCorrelation:
                  "kind_b": self.kind_b[j - 1], self.measure: v}
                 for i, j, v in self.pairs()]
 
+    def to_frame(self) -> Any:
+        """:meth:`table` as a ``pandas.DataFrame`` (pandas optional:
+        :func:`fem.export.to_frame`)."""
+        return to_frame(self.table())
+
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`table` to CSV."""
         return write_table_csv(path, self.table())
@@ -559,6 +564,11 @@ class ModeTracks:
                              "kind": self.kind[s][m - 1],
                              "cross_orthogonality": link if link > 0 else None})
         return rows
+
+    def to_frame(self) -> Any:
+        """:meth:`table` as a ``pandas.DataFrame`` (pandas optional:
+        :func:`fem.export.to_frame`)."""
+        return to_frame(self.table())
 
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`table` to CSV."""

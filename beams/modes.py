@@ -18,7 +18,7 @@ from beams.model import check_station
 from fem import DofMap, effective_mass, eigensolve, surviving_rigid_modes
 from fem.compare import dataclass_eq, read_only
 from fem.errors import InputError, ModelError
-from fem.export import write_table_csv, write_vtu
+from fem.export import to_frame, write_table_csv, write_vtu
 from fem.solve import spd_solver
 
 if TYPE_CHECKING:
@@ -60,6 +60,9 @@ class Modes:
         unless DOFs are fixed; a clamp keeps back the mass it carries directly, which
         vanishes as the mesh is refined.
     slosh_energy : (n,) fraction of the mode's strain energy stored in slosh springs.
+    slosh_participation : (n_slosh, n) the same per tank: the energy ``k zeta^2`` of each
+        tank's slosh spring over the mode's strain energy (each column sums to
+        ``slosh_energy``); :attr:`tank` names the largest.
     axial_acceleration, thrust_station, follower : the axial condition solved.
     dofs, vectors, left_vectors : full DOF vectors (right; left for a follower thrust,
         where the problem is non-symmetric and ``left^T M right = I``).
@@ -85,6 +88,7 @@ class Modes:
     effective_mass: np.ndarray
     participating_mass: np.ndarray
     slosh_energy: np.ndarray
+    slosh_participation: np.ndarray
     axial_acceleration: float
     thrust_station: float | None
     follower: bool
@@ -121,6 +125,18 @@ class Modes:
     @property
     def n(self) -> int:
         return len(self.frequency)
+
+    @property
+    def tank(self) -> tuple[str | None, ...]:
+        """Per mode, the tank whose slosh spring holds most of its strain energy (by
+        :attr:`slosh_participation`, not by the largest slosh displacement, which a
+        light, soft tank can win in another tank's mode); None for rigid-body and
+        bending modes."""
+        if not self.slosh_names:
+            return (None,) * self.n
+        top = np.argmax(self.slosh_participation, axis=0)
+        return tuple(self.slosh_names[int(top[i])] if self.kind[i] == "slosh" else None
+                     for i in range(self.n))
 
     @property
     def omega(self) -> np.ndarray:
@@ -174,7 +190,8 @@ class Modes:
             rotation=self.rotation[:, idx], slosh_displacement=self.slosh_displacement[:, idx],
             moment=self.moment[:, :, idx], shear=self.shear[:, :, idx],
             generalized_mass=self.generalized_mass[idx], effective_mass=self.effective_mass[idx],
-            slosh_energy=self.slosh_energy[idx], vectors=self.vectors[:, idx],
+            slosh_energy=self.slosh_energy[idx],
+            slosh_participation=self.slosh_participation[:, idx], vectors=self.vectors[:, idx],
             left_vectors=self.left_vectors[:, idx], residual=self.residual[idx],
         )
 
@@ -219,8 +236,9 @@ class Modes:
 
     def table(self) -> list[dict[str, Any]]:
         """One row per mode: number, Hz, kind, generalized mass at unit nose deflection,
-        effective-mass fractions and slosh energy share."""
+        effective-mass fractions, slosh energy share and the tank of a slosh mode."""
         tip = self._tip_generalized_mass()
+        tank = self.tank
         rows = []
         for i in range(self.n):
             rows.append({
@@ -231,6 +249,7 @@ class Modes:
                 "effective_mass": float(self.effective_mass[i, 0]),
                 "effective_pitch_inertia": float(self.effective_mass[i, 1]),
                 "slosh_energy_fraction": float(self.slosh_energy[i]),
+                "tank": tank[i],
             })
         return rows
 
@@ -240,6 +259,11 @@ class Modes:
         big = np.abs(self.deflection).max(axis=0) / np.sqrt(self.generalized_mass)
         return [float(1.0 / u0[i] ** 2) if abs(u0[i]) > 1e-9 * big[i] else None
                 for i in range(self.n)]
+
+    def to_frame(self) -> Any:
+        """:meth:`table` as a ``pandas.DataFrame`` (pandas optional:
+        :func:`fem.export.to_frame`)."""
+        return to_frame(self.table(), {"frequency_hz": "Hz"})
 
     def to_csv(self, path: str | Path) -> Path:
         """Write the mode table (one row per mode) to CSV."""
@@ -474,6 +498,11 @@ def _result(asm: Assembled, axial: AxialState | None, sol, X, Y, slosh_names) ->
 
     slosh_x = mesh.x[asm.slosh_nodes]
     zeta = X[asm.slosh_dofs] - X[u_dofs[asm.slosh_nodes]]
+    # each tank's spring joins its slosh mass to the beam's u at one node, so it stores
+    # k zeta^2 (k the slosh DOF's own diagonal: nothing else acts on that DOF)
+    k_tank = asm.slosh_stiffness.diagonal()[asm.slosh_dofs]
+    per_tank = np.divide(k_tank[:, None] * zeta**2, strain, out=np.zeros_like(zeta),
+                         where=strain > 0)
     return Modes(
         frequency=np.sqrt(np.abs(lam)) / (2 * np.pi),
         eigenvalue=lam,
@@ -492,6 +521,7 @@ def _result(asm: Assembled, axial: AxialState | None, sol, X, Y, slosh_names) ->
         effective_mass=m_eff,
         participating_mass=participating,
         slosh_energy=share,
+        slosh_participation=per_tank,
         axial_acceleration=0.0 if axial is None else axial.acceleration,
         thrust_station=None if axial is None else axial.reaction_station,
         follower=bool(axial is not None and axial.follower),

@@ -123,7 +123,7 @@ from fem import surviving_rigid_modes
 from fem.checks import finite
 from fem.compare import dataclass_eq, read_only
 from fem.errors import InputError
-from fem.export import write_table_csv
+from fem.export import to_frame, write_table_csv
 
 if TYPE_CHECKING:
     from beams.modes import Modes
@@ -255,10 +255,8 @@ class SensorTable:
         return [asdict(r) for r in self.rows()]
 
     def to_frame(self) -> Any:
-        """:meth:`rows` as a ``pandas.DataFrame`` (pandas is optional, imported here)."""
-        import pandas as pd  # noqa: PLC0415 - optional dependency, imported on use
-
-        return pd.DataFrame.from_records(self.table())
+        """:meth:`rows` as a ``pandas.DataFrame`` (pandas optional: :func:`fem.export.to_frame`)."""
+        return to_frame(self.rows())
 
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`table` to CSV."""

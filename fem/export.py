@@ -1,9 +1,13 @@
-"""Export of mode shapes and results with meshio (VTU opens in ParaView)."""
+"""Export of mode shapes and results with meshio (VTU opens in ParaView), tables as CSV
+and as pandas DataFrames."""
 
 from __future__ import annotations
 
 import csv
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, is_dataclass
 from pathlib import Path
+from typing import Any, cast
 
 import meshio
 import numpy as np
@@ -66,3 +70,18 @@ def write_table_csv(path: str | Path, rows: list[dict]) -> Path:
         w.writeheader()
         w.writerows(rows)
     return path
+
+
+def to_frame(rows: Sequence[Any], units: Mapping[str, str] | None = None) -> Any:
+    """A ``pandas.DataFrame`` of ``rows`` (dataclasses or dicts; one column per field),
+    ``attrs["units"]`` the unit label of each column that has one. pandas is optional
+    (``pip install pandas`` or the ``[frames]`` extra), imported here."""
+    try:
+        import pandas as pd  # noqa: PLC0415 - optional dependency, imported on use
+    except ImportError as err:  # pragma: no cover - depends on the environment
+        raise ImportError("to_frame() needs pandas: pip install pandas "
+                          "(or 'missile-dynamics[frames]')") from err
+    records = [asdict(cast(Any, r)) if is_dataclass(r) else dict(r) for r in rows]
+    frame = pd.DataFrame.from_records(records)
+    frame.attrs["units"] = dict(units or {})
+    return frame

@@ -26,6 +26,7 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy import sparse
@@ -34,6 +35,7 @@ from scipy.linalg import expm
 from scipy.optimize import brentq
 
 from fem.errors import InputError, ModelError
+from fem.export import to_frame
 from spring_mass.chain import Chain
 from spring_mass.thrust import Release, ThrustCurve
 
@@ -106,6 +108,21 @@ class Transient:
         sub, t = load[keep], self.t[keep]
         i = np.argmax(sub, axis=0)
         return sub[i, np.arange(sub.shape[1])], t[i]
+
+    def rows(self) -> list[dict[str, float]]:
+        """One row per output instant: time, thrust, launcher force and every spring
+        load ``P[name]`` (compression +), as :meth:`to_csv` writes them."""
+        names = [f"P[{n}]" for n in self.spring_names]
+        return [{"t": float(self.t[k]), "thrust": float(self.thrust[k]),
+                 "launcher_force": float(self.launcher_force[k]),
+                 **dict(zip(names, map(float, self.spring_load[k])))}
+                for k in range(len(self.t))]
+
+    def to_frame(self) -> Any:
+        """:meth:`rows` as a ``pandas.DataFrame`` (pandas optional:
+        :func:`fem.export.to_frame`), units (SI, as the chain's) in ``attrs``."""
+        rows = self.rows()
+        return to_frame(rows, {k: "s" if k == "t" else "N" for k in rows[0]})
 
     def to_csv(self, path: str | Path) -> Path:
         """Time, thrust, launcher force and every spring load (compression +), one row

@@ -346,3 +346,32 @@ def test_bad_mode_counts_name_the_count():
     with pytest.raises(InputError, match="kinds = .torsion."):
         m.modes(1, kinds="torsion")
     assert m.modes(0).n == m.modes(0).n_rigid == 2 and m.modes(8).n == 10
+
+
+def test_slosh_participation_is_each_tanks_spring_energy():
+    """Per tank, k zeta^2 over the mode's strain energy x^T K x, computed here from the
+    model's own slosh stiffnesses and the assembled K: equal to round-off (1e-12, a
+    ratio of two sums of a few hundred terms); the tanks add up to slosh_energy; a
+    subset keeps its columns and a renormalization leaves the ratios alone."""
+    m = StickModel.uniform(length=20.0, n_elements=20, EI=5e8, KAG=np.inf, rhoA=200.0)
+    m = m.add_slosh(x=5.0, mass=300.0, stiffness=1.2e4, name="forward") \
+         .add_slosh(x=14.0, mass=500.0, stiffness=3.0e4, name="aft")
+    md = m.modes(6)
+    asm = assemble_model(m)
+    X = md.vectors
+    strain = np.einsum("ij,ij->j", X, asm.stiffness @ X)
+    k = np.array([s.stiffness for s in m.slosh])
+    expected = k[:, None] * md.slosh_displacement**2 / np.where(strain > 0, strain, 1.0)
+    expected[:, :md.n_rigid] = 0.0  # rigid-body modes store no strain energy
+    np.testing.assert_allclose(md.slosh_participation, expected, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(md.slosh_participation.sum(axis=0), md.slosh_energy,
+                               rtol=1e-12, atol=1e-15)
+    # the two slosh modes, one per tank, each named by its own spring (the softer,
+    # lighter forward tank first: sqrt(k/m) = 6.3 against 7.7 rad/s)
+    assert md.kind[2:4] == ("slosh", "slosh") and md.tank[2:4] == ("forward", "aft")
+    assert md.tank[:2] == (None, None) and set(md.tank[4:]) == {None}
+    sub = md.subset([0, 1, 3])
+    np.testing.assert_array_equal(sub.slosh_participation, md.slosh_participation[:, [0, 1, 3]])
+    np.testing.assert_allclose(md.normalized("tip").slosh_participation,
+                               md.slosh_participation, rtol=1e-12, atol=1e-15)
+    assert md.table()[2]["tank"] == "forward"

@@ -3,6 +3,7 @@
 import pickle
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from loads.response.recovery import modal_system
@@ -66,3 +67,17 @@ def test_shared_solutions_cannot_be_edited(flight):
     asm = assemble_model(cfg.model)
     with pytest.raises(ValueError, match="read-only"):
         asm.node_mass[0] += 1.0
+
+
+@pytest.mark.parametrize("config, time", [("launcher", 0.0), ("flight", 60.0)])
+def test_each_slosh_mode_is_named_by_its_own_tank(config, time):
+    """The default vehicle: four slosh modes, one per tank. On the launcher the largest
+    slosh displacement names the stage-2 fuel tank for two of them; the energy of each
+    tank's spring names every tank once, there and in flight."""
+    modes = VEHICLE.configuration(config, time).modes(6)
+    slosh = [i for i, k in enumerate(modes.kind) if k == "slosh"]
+    named = [modes.tank[i] for i in slosh]
+    assert len(slosh) == 4 and sorted(named) == sorted(modes.slosh_names)
+    if config == "launcher":  # why the displacement is not used
+        by_displacement = np.argmax(np.abs(modes.slosh_displacement[:, slosh]), axis=0)
+        assert len(set(by_displacement.tolist())) < 4

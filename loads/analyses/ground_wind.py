@@ -46,11 +46,13 @@ Units: the vehicle's. Moments follow ``beams.conventions``; the table reports ma
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from beams.conventions import node_section
+from beams.modes import Modes
+from beams.static import StaticResponse
 from fem import checks
 from fem.errors import InputError
 from loads.environment.spectra import InputPSD, StrouhalSpectrum
@@ -66,14 +68,10 @@ from loads.response.random_response import (
     response_psd,
 )
 from loads.units import UnitSystem
+from loads.vehicle import Configuration, Vehicle
 from loads.vehicle.model import launcher_of
 
 _DEFAULTS = GroundWindOptions()
-
-if TYPE_CHECKING:
-    from beams.modes import Modes
-    from beams.static import StaticResponse
-    from loads.vehicle import Configuration, Vehicle
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,8 @@ from loads.vehicle import Configuration, Vehicle
 class ModeRow:
     """One mode: frequency (Hz; round-off for a rigid-body mode), kind, generalized mass
     at unit nose deflection (mass; None where the nose does not move), effective mass
-    (mass) and its share of the total, share of strain energy in slosh springs."""
+    (mass) and its share of the total, share of strain energy in slosh springs, and the
+    tank of a slosh mode (whose spring holds most of that energy; None otherwise)."""
 
     mode: int
     frequency_hz: float
@@ -34,6 +35,7 @@ class ModeRow:
     effective_mass: float
     effective_mass_fraction: float
     slosh_energy_fraction: float
+    tank: str | None = None
 
 
 @dataclass(frozen=True)
@@ -62,7 +64,7 @@ class ModesResult:
                 kind=r["kind"], generalized_mass_tip=r["generalized_mass_tip"],
                 effective_mass=r["effective_mass"],
                 effective_mass_fraction=r["effective_mass"] / mass,
-                slosh_energy_fraction=r["slosh_energy_fraction"]))
+                slosh_energy_fraction=r["slosh_energy_fraction"], tank=r["tank"]))
         return out
 
     def to_frame(self) -> Any:

@@ -23,12 +23,14 @@ Units: those of the loads given.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy import stats
 
 from fem import checks
 from fem.errors import InputError
+from fem.export import to_frame
 
 
 @dataclass(frozen=True)
@@ -213,6 +215,14 @@ class OutputStatistics:
                                                    else float(lim.order_bound[i]))
             out.append(row)
         return out
+
+    def to_frame(self) -> Any:
+        """:meth:`rows` as a ``pandas.DataFrame`` (pandas optional), every value column in
+        ``unit``."""
+        rows = self.rows()
+        plain = ("station", "n", "max_case")
+        return to_frame(rows, {k: self.unit for k in rows[0] if k not in plain}
+                        if rows else {})
 
 
 def output_statistics(output: str, kind: str, stations: np.ndarray, values: np.ndarray,

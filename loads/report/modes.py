@@ -24,7 +24,8 @@ def modes_output(result: ModesResult, out: Path) -> Output:
          f"generalized_mass_tip_{u.tag('mass')}": r.generalized_mass_tip,
          f"effective_mass_{u.tag('mass')}": r.effective_mass,
          "effective_mass_fraction": r.effective_mass_fraction,
-         "slosh_energy_fraction": r.slosh_energy_fraction} for r in rows])]
+         "slosh_energy_fraction": r.slosh_energy_fraction, "tank": r.tank or ""}
+        for r in rows])]
     files.append(md.shapes_to_csv(out / f"{stem}_shapes.csv", u.tag("length")))
     n_plot = min(md.n - md.n_rigid, 12)
     cols = 2 if n_plot > 1 else 1
@@ -44,10 +45,11 @@ def modes_output(result: ModesResult, out: Path) -> Output:
         f"modes, {c.label}", (
             Column("mode", fmt="d"), Column("frequency", "Hz", ".4f"), Column("kind"),
             Column("Mn tip=1", m, ".6g"), Column("eff. mass", "%", ".2f"),
-            Column("slosh SE", "%", ".1f")),
+            Column("slosh SE", "%", ".1f"), Column("tank")),
         tuple((r.mode, 0.0 if r.kind == "rigid" else r.frequency_hz, r.kind,
                r.generalized_mass_tip if r.generalized_mass_tip is not None else "(nose node)",
-               _percent(r.effective_mass_fraction), 100 * r.slosh_energy_fraction)
+               _percent(r.effective_mass_fraction), 100 * r.slosh_energy_fraction,
+               r.tank or "")
               for r in rows))
     summary = (
         f"mass {props.mass:.6g} {m}, CG at x = {props.cg:.4f} {L}, pitch inertia "
@@ -60,7 +62,8 @@ def modes_output(result: ModesResult, out: Path) -> Output:
         f"effective mass sums to {100 * total / props.mass:.2f} % of the total over these "
         f"modes; rigid-body frequencies are zero (round-off {rigid_f:.1e} Hz)",
         "Mn tip=1: generalized mass with the nose deflection normalized to 1; slosh SE: "
-        "share of strain energy in slosh springs",
+        "share of strain energy in slosh springs; tank: a slosh mode's tank, whose spring "
+        "holds most of that energy",
     )
     data = {"vehicle": result.vehicle, "configuration": c.label,
             "units": {"mass": m, "length": L, "acceleration": u.label("acceleration"),

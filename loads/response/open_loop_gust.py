@@ -36,10 +36,11 @@ Units: consistent (the model's).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from beams.model import StickModel
+from beams.modes import Modes
 from fem import checks
 from fem.errors import InputError
 from loads.environment.aerodynamics import normal_force_slope
@@ -50,10 +51,6 @@ from loads.response.random_response import (
     lagged_covariance,
     quadrature_projection,
 )
-
-if TYPE_CHECKING:
-    from beams.model import StickModel
-    from beams.modes import Modes
 
 
 @dataclass(frozen=True)

@@ -60,18 +60,15 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from beams import element
 from beams.assembly import assemble_model
+from beams.model import StickModel
+from beams.modes import Modes
 from fem.errors import InputError, ModelError
 from loads.environment.spectra import InputPSD
-
-if TYPE_CHECKING:
-    from beams.model import StickModel
-    from beams.modes import Modes
 
 METHODS = ("full", "diagonal", "miles")
 #: Gauss-Legendre order per grid interval (see the module docstring).

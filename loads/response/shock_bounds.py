@@ -61,20 +61,18 @@ Units: the vehicle's (consistent); ground acceleration in its length/s^2.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from beams.assembly import assemble_model
+from beams.model import StickModel
+from beams.modes import Modes
 from fem import participation, solve_modal
 from fem.errors import InputError, ModelError
 from loads.environment.ground_shock import GroundRecord
 from loads.options import ShockOptions
 from loads.response import shock_spectra as shock
-
-if TYPE_CHECKING:
-    from beams.model import StickModel
-    from beams.modes import Modes
 
 DEFAULT_ZETA = ShockOptions().zeta  # the one default: loads.options
 METHODS = ("abs", "srss", "nrl", "cqc")

@@ -114,18 +114,16 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 from scipy import signal as sps
 
 from fem import checks
 from fem.errors import InputError, ModelError
-from fem.export import write_table_csv
+from fem.export import to_frame, write_table_csv
 from fem.transient import ModalTransient, uniform_step
-
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
 
 KINDS = ("absolute_acceleration", "relative_displacement", "pseudo_velocity")
 FORCE_KIND = "equivalent_static_force"
@@ -217,6 +215,11 @@ class ShockSpectrum:
                  "negative": float(n), "primary": float(pr), "residual": float(r)}
                 for f, m, p, n, pr, r in zip(self.frequency, self.maximax, self.positive,
                                              self.negative, self.primary, self.residual)]
+
+    def to_frame(self) -> Any:
+        """:meth:`table` as a ``pandas.DataFrame`` (pandas optional:
+        :func:`fem.export.to_frame`)."""
+        return to_frame(self.table(), {"frequency_hz": "Hz"})
 
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`table` to CSV."""
