@@ -26,16 +26,24 @@ with the row ``r = [C, D, 0]``, and its derivatives are ``r Z^j e^{Z s} z_k``: e
 Between samples: a Chebyshev expansion of the exponential
 ---------------------------------------------------------
 ``s -> e^{Z s}`` does not depend on the step: it is expanded once per search, on the
-step cut into ``p`` pieces of length ``delta = h / p``, in Chebyshev polynomials of the
-piece's local variable ``sigma`` in ``[-1, 1]``,
-``e^{Z s} = sum_c E_{j,c} T_c(sigma)``, from :data:`NODES` (12) exponentials per piece
-at the Chebyshev points (``scipy.linalg.expm`` of the balanced matrix). Each entry is a
-sum of ``s^m e^{lambda s}``; with ``p`` such that ``rho delta <= 1/2`` (``rho`` the
-spectral radius of ``A``: one piece at 12 or more samples per period of the fastest
-mode) the coefficients of such a function fall like ``2 (|lambda| delta / 4)^c / c!``
-(the Bessel coefficients of the exponential; Trefethen 2013, ch. 8), 6e-20 at
-``c = 12``: the expansion is the exponential to round-off, and ``y`` on a piece of step
-``k`` is the polynomial with coefficients ``a_c = r E_{j,c} z_k``.
+step cut into ``p`` pieces of length ``delta = h / p``. On the first piece, in
+Chebyshev polynomials of its local variable ``sigma`` in ``[-1, 1]``,
+``e^{Z (sigma + 1) delta / 2} = sum_c E_c T_c(sigma)``, from :data:`NODES` (12)
+exponentials at the Chebyshev points (``scipy.linalg.expm`` of the balanced matrix).
+Each entry is a sum of ``s^m e^{lambda s}``; with ``p`` such that ``rho delta <= 1/2``
+(``rho`` the spectral radius of ``A``: one piece at 12.6 or more samples per period of
+the fastest mode) the coefficients of such a function fall like
+``2 (|lambda| delta / 4)^c / c!`` (the Bessel coefficients of the exponential;
+Trefethen 2013, ch. 8), 6e-20 at ``c = 12``: the expansion is the exponential to
+round-off. The other pieces need no expansion of their own: ``e^{Z (j delta + s)} =
+e^{Z s} e^{Z j delta}``, so piece ``j``'s coefficients are ``E_c P^j`` with
+``P = e^{Z delta}``, and ``y`` on piece ``j`` of step ``k`` is the polynomial with
+coefficients ``a_c = (r E_c) (P^j z_k)``: the row times the expansion, and the state at
+the piece's start, ``j`` products of ``P`` with ``z_k``, made for the steps searched
+only. The expansion holds ``(NODES + 3) nz^2`` numbers (``E_c``, ``P``, the bound ``S``
+of the screening and ``e^{Zh}``) however many pieces there are, where one expansion per
+piece held ``p NODES nz^2`` (2.9 GB for the release of the default vehicle, its liquid
+lumped, with all its 163 modes on the step of 10: 328 states, 281 pieces).
 
 Which steps are searched (screening, rigorous)
 ----------------------------------------------
@@ -71,8 +79,20 @@ the output's size.
 
 Cost: the outputs at the samples (one product of the output rows with the states, which
 a caller forms anyway) and two comparisons of them with a threshold; the few steps
-searched cost a 12-term polynomial each. On the default vehicle's release (3320 output
-histories of 897 samples) 8e-4 of the steps are searched, for the maxima and the minima.
+searched cost ``p`` 12-term polynomials each. On the default vehicle's release (3320
+output histories of 897 samples) 8e-4 of the steps are searched, for the maxima and the
+minima; on its distributed-liquid release with all 171 modes (56772 outputs of 2666
+samples, 32 pieces a step) 2.3 steps an output, 23 s where the samples alone cost 7 s.
+
+When the extremes are the samples'
+----------------------------------
+With a :class:`CoarsePeaksWarning`, when the expansion would exceed
+:data:`MAX_EXPANSION` numbers (more than 528 states, inputs and their slopes included),
+or when the step is so coarse for the fastest rate that ``p`` times the number of
+outputs exceeds :data:`MAX_SEARCH`: the search would take minutes (70 s for that
+release with all 163 modes, 281 pieces a step for 51508 outputs). The samples
+themselves are exact; a step that resolves the fastest rate, or fewer modes, gives the
+peaks between them.
 
 References: C. F. Van Loan, "Computing integrals involving the matrix exponential",
 *IEEE Trans. Autom. Control* 23 (1978) 395-404; L. N. Trefethen, *Approximation Theory
@@ -101,8 +121,10 @@ A 1 rad/s oscillator released from ``q = 1``: ``q = cos t`` has its first trough
 from __future__ import annotations
 
 import warnings
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -110,6 +132,7 @@ from numpy.polynomial import chebyshev as cheb
 from scipy import linalg
 
 from fem.checks import finite_array, positive
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 
 #: Chebyshev points (and coefficients) per piece of a step: with ``rho delta <= 1/2``
@@ -120,8 +143,13 @@ PIECE_RATE = 0.5
 #: Outputs whose maps make them differ by less than this fraction of the largest
 #: output's size at every time share one search (see _twins).
 TWIN_RTOL = 1e-12
-#: Largest expansion (numbers) a search sets up: 32 MB (``pieces * NODES * nz^2``).
+#: Largest expansion (numbers) a search sets up: 32 MB (``(NODES + 3) nz^2``: up to
+#: 528 states).
 MAX_EXPANSION = 1 << 22
+#: Largest ``pieces * outputs`` a search takes on: the pieces it would search if every
+#: output had one step searched. Outputs have 2 to 7 searched steps each for the maxima
+#: and as many for the minima, at ~0.6 us a piece for 330 states: up to ~40 s.
+MAX_SEARCH = 1 << 22
 #: Halvings of a piece at most before its largest end or midpoint value is taken (never
 #: reached in the tests: a crest's ``y''`` settles the monotonicity of ``y'`` at once).
 DEPTH = 8
@@ -139,7 +167,7 @@ _CHOP = 0.01
 _ITERATIONS = 60
 # Newton has converged when its step is this small in sigma (a few ulps of the piece).
 _STEP_TOL = 4 * np.finfo(float).eps
-# Output rows and candidate pieces handled together (bounded work arrays, ~32 MB).
+# Output rows and candidate steps handled together (bounded work arrays, ~32 MB).
 _ROW_VALUES = 1 << 22
 _BATCH = 1 << 13
 
@@ -164,8 +192,9 @@ _X, _Q, _BASIS, _HALVES, _DERIVATIVE = _chebyshev_tables(NODES)
 
 
 class CoarsePeaksWarning(UserWarning):
-    """The step is too coarse for the system's fastest rate to expand the exponential
-    over it within :data:`MAX_EXPANSION` numbers: the extremes are the samples'."""
+    """The extremes are the samples': the step is so coarse for the system's fastest
+    rate that the search would exceed :data:`MAX_SEARCH` pieces, or the system is too
+    large to expand the exponential within :data:`MAX_EXPANSION` numbers."""
 
 
 # --- results ------------------------------------------------------------------------
@@ -187,6 +216,13 @@ class Extremes:
     minimum: np.ndarray
     time_of_maximum: np.ndarray
     time_of_minimum: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def peak(self) -> np.ndarray:
@@ -263,6 +299,8 @@ class FirstOrderHold:
     dt: float
     generator: np.ndarray = field(init=False, repr=False)
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     def __post_init__(self) -> None:
         A = finite_array("A", self.A)
         if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] < 1:
@@ -273,16 +311,23 @@ class FirstOrderHold:
         h = positive("dt", self.dt)
         for name, value in (("A", A), ("B", B), ("dt", h), ("generator", _augmented(A, B))):
             object.__setattr__(self, name, value)
+        read_only(self)  # its arrays as read-only views
+
+    @cached_property
+    def pieces(self) -> int:
+        """Pieces of a step in the expansion, ``ceil(rho h / PIECE_RATE)`` (``rho``: the
+        spectral radius of ``A``)."""
+        rho = float(np.abs(np.linalg.eigvals(self.A)).max())
+        return max(1, int(np.ceil(rho * self.dt / PIECE_RATE)))
 
     def expansion(self) -> Expansion:
         """The Chebyshev expansion of ``e^{Z s}`` over one step (module docstring)."""
-        rho = float(np.abs(np.linalg.eigvals(self.A)).max())
-        pieces = max(1, int(np.ceil(rho * self.dt / PIECE_RATE)))
+        pieces = self.pieces
         nz = self.generator.shape[0]
-        if pieces * NODES * nz * nz > MAX_EXPANSION:
-            return Expansion(pieces, self.dt / pieces, None)
-        return Expansion(pieces, self.dt / pieces,
-                         _expansion(self.generator, self.dt / pieces, pieces))
+        delta = self.dt / pieces
+        if (NODES + 3) * nz * nz > MAX_EXPANSION:
+            return Expansion(pieces, delta, None, None, None, None)
+        return Expansion(pieces, delta, *_expansion(self.generator, delta, pieces))
 
     @classmethod
     def modal(cls, omega: Any, zeta: Any, forces: Any, dt: float,
@@ -324,33 +369,53 @@ class FirstOrderHold:
 
 @dataclass(frozen=True, eq=False)
 class Expansion:
-    """``e^{Z s}`` on one step in Chebyshev polynomials, piece by piece.
+    """``e^{Z s}`` on one step: the first piece in Chebyshev polynomials, and the
+    exponential over a piece that carries it to the others (module docstring).
 
     Attributes
     ----------
     pieces : int
-        Pieces per step, ``ceil(rho h / PIECE_RATE)`` (1 at 20 samples per period of the
-        fastest rate ``rho`` of ``A``).
+        Pieces per step, ``ceil(rho h / PIECE_RATE)`` (1 at 12.6 or more samples per
+        period of the fastest rate ``rho`` of ``A``).
     delta : float
         Piece length ``h / pieces`` (s).
-    coefficients : ndarray, shape (pieces, NODES, nz, nz), or None
-        ``E_{j,c}``: ``e^{Z (j + (sigma + 1) / 2) delta} = sum_c E_{j,c} T_c(sigma)``;
-        None when it would exceed :data:`MAX_EXPANSION` numbers (a step far too coarse
-        for the fastest rate: the extremes are then the samples', with a warning).
+    coefficients : ndarray, shape (NODES, nz, nz), or None
+        ``E_c``: ``e^{Z (sigma + 1) delta / 2} = sum_c E_c T_c(sigma)`` on the first piece;
+        on piece ``j``, ``e^{Z (j + (sigma + 1) / 2) delta} = sum_c E_c P^j T_c(sigma)``.
+    propagator : ndarray, shape (nz, nz), or None
+        ``P = e^{Z delta}``.
+    spread : ndarray, shape (nz, nz), or None
+        ``S = (sum_c |E_c|) max_j |P^j|`` (elementwise), so that ``|e^{Z s}| <= S`` on
+        the whole step (to round-off).
+    end : ndarray, shape (nz, nz), or None
+        ``e^{Z h} = (sum_c E_c) P^(pieces - 1)`` (``T_c(1) = 1``).
+
+    All four are None when they would exceed :data:`MAX_EXPANSION` numbers, ``(NODES +
+    3) nz^2`` (more than 528 states): the extremes are then the samples', with a
+    warning.
     """
 
     pieces: int
     delta: float
     coefficients: np.ndarray | None
+    propagator: np.ndarray | None
+    spread: np.ndarray | None
+    end: np.ndarray | None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     @property
-    def matrices(self) -> np.ndarray:
-        """:attr:`coefficients`, which a search needs (it falls back to the samples
-        without them)."""
-        if self.coefficients is None:
-            raise ModelError(f"no expansion of the exponential: {self.pieces} pieces per "
-                             "step exceed MAX_EXPANSION")
-        return self.coefficients
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:attr:`coefficients`, :attr:`propagator`, :attr:`spread` and :attr:`end`,
+        which a search needs (it falls back to the samples without them)."""
+        if (self.coefficients is None or self.propagator is None or self.spread is None
+                or self.end is None):
+            raise ModelError("no expansion of the exponential: it would exceed "
+                             "MAX_EXPANSION numbers")
+        return self.coefficients, self.propagator, self.spread, self.end
 
 
 def _augmented(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -363,18 +428,43 @@ def _augmented(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     return Z
 
 
-def _expansion(Z: np.ndarray, delta: float, pieces: int) -> np.ndarray:
-    """``E_{j,c}`` (pieces, NODES, nz, nz) from ``expm`` at the Chebyshev points.
+def _expansion(Z: np.ndarray, delta: float, pieces: int):
+    """``E_c`` (NODES, nz, nz) from ``expm`` at the Chebyshev points of the first piece,
+    ``P``, ``S`` and ``e^{Zh}`` of :class:`Expansion`.
 
     The exponentials are of the balanced matrix ``S^-1 Z S`` (``S`` diagonal, powers of
     2: exact), whose entries are of one size, so that scaling and squaring keeps the
     small entries' relative accuracy (Moler & Van Loan 2003); ``e^{Zs} = S e^{..} S^-1``.
+
+    ``P^j`` is a product of ``j`` factors ``P``, not ``expm(Z j delta)``: both carry the
+    round-off of a phase ``rho j delta`` (the argument's own, ``eps rho j delta``), and
+    on the release of the default vehicle with every mode (its liquid lumped: 328
+    states, 281 pieces) they measure alike against the modes' closed form, ``5e-17 j``
+    of the largest entry (balanced) for the products, 1.4e-14 at the last piece, and
+    6e-15 to 1.6e-14 for ``expm``, which costs a scaling and squaring per piece (10 s
+    there, against 0.9 s for the products of all the pieces; a state needs only products
+    with vectors). On the 6-mode beam of the release tests (147 pieces) a trough found
+    through the products is 8e-15 of the largest moment off the closed form, through
+    ``expm`` at every piece's Chebyshev points (the expansion before) 1.8e-13.
     """
     Zb, (scale, _) = linalg.matrix_balance(Z, permute=False, separate=True)
-    s = delta * (np.arange(pieces)[:, None] + 0.5 * (_X[None, :] + 1.0))  # (p, NODES)
-    E = linalg.expm(Zb[None, None] * s[:, :, None, None])
-    E = E * scale[:, None] * (1.0 / scale)[None, :]
-    return np.einsum("pmab,mc->pcab", E, _Q)
+    s = delta * 0.5 * (_X + 1.0)                                     # (NODES,)
+    E = linalg.expm(Zb[None] * s[:, None, None])
+    E = np.einsum("mab,mc->cab", E, _Q)
+    ends = E.sum(axis=0)                                             # e^{Zb delta}
+    spread, power = np.abs(E).sum(axis=0), np.eye(Z.shape[0])
+    if pieces > 1:
+        propagator = linalg.expm(Zb * delta)
+        largest = np.eye(Z.shape[0])
+        for _ in range(pieces - 1):
+            power = propagator @ power
+            largest = np.maximum(largest, np.abs(power))
+        spread = spread @ largest
+    else:
+        propagator = ends
+    unbalance = scale[:, None] * (1.0 / scale)[None, :]
+    end = ends @ power if pieces > 1 else ends
+    return E * unbalance, propagator * unbalance, spread * unbalance, end * unbalance
 
 
 # --- a history and its outputs ------------------------------------------------------
@@ -390,6 +480,11 @@ class OutputMap:
 
     C: np.ndarray
     D: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -432,6 +527,8 @@ class HeldHistory:
     u: np.ndarray
     t0: float = 0.0
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     def __post_init__(self) -> None:
         x = finite_array("x", self.x)
         n, m = self.system.n_states, self.system.n_inputs
@@ -443,6 +540,7 @@ class HeldHistory:
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "u", u)
         object.__setattr__(self, "t0", float(self.t0))
+        read_only(self)  # its arrays as read-only views
 
     @property
     def t(self) -> np.ndarray:
@@ -474,13 +572,18 @@ class HeldHistory:
         k = np.clip(np.floor((tau - self.t0) / h), 0, z.shape[1] - 1).astype(int)
         s = np.clip(tau - (self.t0 + k * h), 0.0, h)
         r = np.hstack([C, D, np.zeros_like(D)])
-        if ex.coefficients is None:  # too coarse a step to expand: the exponential itself
+        if ex.coefficients is None:  # too large a system to expand: the exponential itself
             E = linalg.expm(self.system.generator[None] * s[:, None, None])
             return np.einsum("na,nab,bn->n", r, E, z[:, k]).reshape(output.shape)
+        E, P, _, _ = ex.matrices
         piece = np.clip(np.floor(s / ex.delta), 0, ex.pieces - 1).astype(int)
         sigma = np.clip(2.0 * (s - piece * ex.delta) / ex.delta - 1.0, -1.0, 1.0)
-        a = np.einsum("na,ncab,bn->nc", r, ex.coefficients[piece], z[:, k])
-        return cheb.chebval(sigma, a.T, tensor=False).reshape(output.shape)
+        w = _piece_starts(P, z, k, piece)
+        y = np.empty(tau.size)
+        for b in _row_chunks(tau.size, E[:, 0].size):
+            a = np.einsum("ncb,bn->nc", _times_expansion(r[b], E), w[:, b])
+            y[b] = cheb.chebval(sigma[b], a.T, tensor=False)
+        return y.reshape(output.shape)
 
     def extremes(self, output: OutputMap) -> Extremes:
         """True largest and smallest value of every output over ``[t0, t_end]``, between
@@ -494,19 +597,27 @@ class HeldHistory:
         Warns
         -----
         CoarsePeaksWarning
-            The step is too coarse to expand the exponential over it (module docstring):
-            the extremes are then the samples'.
+            The step is too coarse for the fastest rate to search so many outputs, or
+            the system too large to expand (module docstring, "When the extremes are the
+            samples'"): the extremes are then the samples'.
         """
         C, D = output.rows(self.system.n_inputs)
         if C.shape[1] != self.system.n_states:
             raise InputError("C", np.shape(output.C),
                              f"must end in the number of states {self.system.n_states}")
         z = self._step_states()
+        pieces = self.system.pieces
+        if self.x.shape[1] > 1 and pieces * C.shape[0] > MAX_SEARCH:
+            warnings.warn(f"the step {self.system.dt:g} s is too coarse for the fastest "
+                          f"rate of the system to search {C.shape[0]} outputs ({pieces} "
+                          "pieces of expansion per step): the extremes are the samples'; "
+                          "reduce the step", CoarsePeaksWarning, stacklevel=2)
+            return sampled_extremes(self.values(output), self.t)
         ex = self.system.expansion()
         if ex.coefficients is None:
-            warnings.warn(f"the step {self.system.dt:g} s is too coarse for the fastest "
-                          f"rate of the system ({ex.pieces} pieces of expansion per step): "
-                          "the extremes are the samples'; reduce the step",
+            warnings.warn(f"the system's {self.system.generator.shape[0]} states (with "
+                          "the inputs and their slopes) are too many to expand the "
+                          "exponential: the extremes are the samples'",
                           CoarsePeaksWarning, stacklevel=2)
             return sampled_extremes(self.values(output), self.t)
         # Gains below RTOL of the largest output of the set (bounded by its terms) are
@@ -515,11 +626,12 @@ class HeldHistory:
         z_max = np.abs(z).max(axis=1) if z.size else np.zeros(z.shape[0])
         terms = np.abs(C) @ z_max[:C.shape[1]] + np.abs(D) @ z_max[C.shape[1]:][:D.shape[1]]
         floor = RTOL * float(terms.max()) if terms.size else 0.0
-        keep, back = _twins(C, D, ex.matrices, z_max, floor)
+        E, _, spread, _ = ex.matrices
+        keep, back = _twins(C, D, spread, z_max, floor)
         C, D = C[keep], D[keep]
-        parts = [_extremes_of_rows(self, ex, z, C[r], D[r], floor)
-                 for r in _row_chunks(C.shape[0], max(self.x.shape[1],
-                                                      ex.matrices[:, :, 0].size))]
+        states = _PieceStates(ex, z)
+        parts = [_extremes_of_rows(self, ex, states, C[r], D[r], floor)
+                 for r in _row_chunks(C.shape[0], max(self.x.shape[1], E[:, 0].size))]
         out = [np.concatenate([p[i] for p in parts])[back] if parts else np.zeros(0)
                for i in range(4)]
         return Extremes(*out).reshape(output.shape)
@@ -531,7 +643,7 @@ class HeldHistory:
         return np.vstack([self.x[:, :-1], self.u[:, :-1], np.diff(self.u, axis=1) / h])
 
 
-def _twins(C: np.ndarray, D: np.ndarray, E: np.ndarray, z_max: np.ndarray,
+def _twins(C: np.ndarray, D: np.ndarray, spread: np.ndarray, z_max: np.ndarray,
            floor: float) -> tuple[np.ndarray, np.ndarray]:
     """Rows to search and, for every row, the searched row whose extremes it shares.
 
@@ -546,10 +658,10 @@ def _twins(C: np.ndarray, D: np.ndarray, E: np.ndarray, z_max: np.ndarray,
     r = np.hstack([C, D])
     if floor <= 0.0 or n_rows < 2:
         return np.arange(n_rows), np.arange(n_rows)
-    w = (np.abs(E).sum(axis=1).max(axis=0) @ z_max)[:r.shape[1]]
+    w = (spread @ z_max)[:r.shape[1]]
     tol = floor * TWIN_RTOL / RTOL
-    spread = 1.0 + (np.arange(r.shape[1]) * 0.6180339887498949) % 1.0
-    order = np.argsort(r @ (w * spread), kind="stable")
+    mix = 1.0 + (np.arange(r.shape[1]) * 0.6180339887498949) % 1.0
+    order = np.argsort(r @ (w * mix), kind="stable")
     step = np.abs(np.diff(r[order], axis=0)) @ w
     group = np.concatenate([[0], np.cumsum(step > tol)])
     first = order[np.searchsorted(group, group)]       # each group's first row
@@ -568,11 +680,12 @@ def _row_chunks(n_rows: int, per_row: int) -> list[slice]:
     return [slice(i, min(i + size, n_rows)) for i in range(0, n_rows, size)]
 
 
-def _extremes_of_rows(hist: HeldHistory, ex: Expansion, z: np.ndarray, C: np.ndarray,
-                      D: np.ndarray, floor: float):
+def _extremes_of_rows(hist: HeldHistory, ex: Expansion, states: _PieceStates,
+                      C: np.ndarray, D: np.ndarray, floor: float):
     """(maximum, minimum, time of each) of the outputs ``C x + D u`` (rows); gains
     below ``floor`` are not searched."""
     sys = hist.system
+    z = states.z
     t = hist.t
     r = np.hstack([C, D, np.zeros_like(D)])                          # (n_y, nz)
     y = _product(r[:, :z.shape[0] - D.shape[1]], np.vstack([hist.x, hist.u]))
@@ -589,15 +702,21 @@ def _extremes_of_rows(hist: HeldHistory, ex: Expansion, z: np.ndarray, C: np.nda
     tol = np.maximum(RTOL * np.maximum(np.maximum(np.maximum(top, -bottom), bound.widest),
                                        terms), floor)
     RE: np.ndarray | None = None
+    # candidate (row, step) pairs searched together: their coefficients in _ROW_VALUES
+    nz, p = z.shape[0], ex.pieces
+    batch = max(1, min(_BATCH, _ROW_VALUES // (NODES * (nz + p))))
     out = []
     for sign, best, k in ((1.0, top.copy(), k_hi), (-1.0, -bottom, k_lo)):
         when = t[k]
         j, step = bound.candidates(sign, y, best, tol)
         if j.size and RE is None:
-            RE = _times_expansion(r, ex.matrices)                    # y's coefficients
-        for b in range(0, j.size, _BATCH):
-            _search(sys, ex, RE, z, sign, j[b:b + _BATCH], step[b:b + _BATCH], hist.t0,
-                    best, when, tol)
+            RE = _times_expansion(r, ex.matrices[0])                 # y's coefficients
+        if p > 1:   # by step, so that a batch shares its steps' piece states
+            order = np.argsort(step, kind="stable")
+            j, step = j[order], step[order]
+        for b in range(0, j.size, batch):
+            _search(sys, ex, RE, states, sign, j[b:b + batch], step[b:b + batch],
+                    hist.t0, best, when, tol)
         out.append((sign * best, when))
     (hi, t_hi), (lo, t_lo) = out
     return hi, lo, t_hi, t_lo
@@ -607,9 +726,9 @@ class _StepBound:
     """Which steps can hold an extreme above the samples (the screening of the module
     docstring), for output rows ``r`` (n_y, nz) and step start states ``z`` (nz, n).
 
-    With ``S = max_j sum_c |E_{j,c}|`` (elementwise), ``|e^{Zs}| <= S`` on the whole
-    step, so ``|w e^{Zs} z_k| <= |w| S |z_k|`` for any row ``w``. Three tests, each on
-    the steps the one before lets through:
+    With ``S`` of :class:`Expansion`, ``|e^{Zs}| <= S`` on the whole step, so
+    ``|w e^{Zs} z_k| <= |w| S |z_k|`` for any row ``w``. Three tests, each on the steps
+    the one before lets through:
 
     1. the widest margin any step can have, ``h^2 |r Z^2| S max_k|z_k| / 8``: a
        comparison of every sample with the largest one less that margin;
@@ -626,12 +745,11 @@ class _StepBound:
 
     def __init__(self, r: np.ndarray, sys: FirstOrderHold, ex: Expansion,
                  z: np.ndarray) -> None:
-        Z, E = sys.generator, ex.matrices
+        Z = sys.generator
+        _, _, spread, end = ex.matrices                              # S, e^{Zh}
         self.h = sys.dt
         self.z, self.absz = z, np.abs(z)
         self.z_max = self.absz.max(axis=1)
-        spread = np.abs(E).sum(axis=1).max(axis=0)                   # S, (nz, nz)
-        end = E[-1].sum(axis=0)                                      # e^{Zh} (T_c(1) = 1)
         r1 = r @ Z
         self.slope = (r1, r1 @ end)                                  # y' at 0 and h
         Z2 = Z @ Z
@@ -702,21 +820,86 @@ def _product(M: np.ndarray, X: np.ndarray) -> np.ndarray:
 
 
 def _times_expansion(rows: np.ndarray, E: np.ndarray) -> np.ndarray:
-    """``rows E_{j,c}`` for every piece and coefficient, (n_y, pieces, NODES, nz): one
-    matrix product."""
-    p, m, nz, _ = E.shape
-    flat = E.transpose(2, 0, 1, 3).reshape(nz, p * m * nz)
-    return (rows @ flat).reshape(rows.shape[0], p, m, nz)
+    """``rows E_c`` for every coefficient, (n_y, NODES, nz): one matrix product."""
+    m, nz, _ = E.shape
+    flat = E.transpose(1, 0, 2).reshape(nz, m * nz)
+    return (rows @ flat).reshape(rows.shape[0], m, nz)
 
 
-def _search(sys: FirstOrderHold, ex: Expansion, RE, z, sign, rows, steps, t0, best, when,
-            tol) -> None:
+def _piece_starts(P: np.ndarray, z: np.ndarray, step: np.ndarray,
+                  piece: np.ndarray) -> np.ndarray:
+    """``P^j z_k`` for each pair ``(k, j)`` of ``step`` and ``piece``, (nz, n): the state
+    at the start of piece ``j`` of step ``k``, by products of ``P`` with the states of
+    the steps involved (see _expansion): for values at given times."""
+    out = np.empty((z.shape[0], step.size))
+    if step.size == 0:
+        return out
+    steps, which = np.unique(step, return_inverse=True)
+    w = z[:, steps]
+    last = int(piece.max())
+    for j in range(last + 1):
+        here = piece == j
+        out[:, here] = w[:, which[here]]
+        if j < last:
+            w = P @ w
+    return out
+
+
+class _PieceStates:
+    """``P^j z_k`` for every piece ``j`` of the steps asked for: the states at the starts
+    of their pieces, by products of ``P`` with the step's state (see _expansion). A
+    search asks for a step's states many times (every output with a crest there, both
+    signs, every chunk of rows): the last ones used are kept, up to ``_ROW_VALUES``
+    numbers (32 MB; four times as many saved nothing on the 2666 steps of 32 pieces of
+    the distributed-liquid release with all modes)."""
+
+    def __init__(self, ex: Expansion, z: np.ndarray) -> None:
+        self.z, self.pieces = z, ex.pieces
+        self.propagator = ex.matrices[1]
+        self.size = max(1, _ROW_VALUES // (z.shape[0] * ex.pieces))
+        self.kept: OrderedDict[int, np.ndarray] = OrderedDict()
+
+    def __call__(self, steps: np.ndarray) -> np.ndarray:
+        """(n, nz, pieces) for the steps ``steps`` (n,), all different."""
+        kept, steps_here = self.kept, steps.tolist()
+        new = np.array([k for k in steps_here if k not in kept], int)
+        if new.size:
+            P = self.propagator
+            w = self.z[:, new]
+            made = np.empty((new.size, w.shape[0], self.pieces))
+            for j in range(self.pieces):
+                made[:, :, j] = w.T
+                if j + 1 < self.pieces:
+                    w = P @ w
+            kept.update(zip(new.tolist(), made))
+        for k in steps_here:
+            kept.move_to_end(k)
+        while len(kept) > max(self.size, len(steps_here)):
+            kept.popitem(last=False)
+        return np.stack([kept[k] for k in steps_here])
+
+
+def _search(sys: FirstOrderHold, ex: Expansion, RE, states, sign, rows, steps, t0, best,
+            when, tol) -> None:
     """Raise ``best`` (of ``sign * y``, per output row) to the largest value in the
     candidate steps ``(rows, steps)``, all their pieces, by branch and bound."""
     p, delta = ex.pieces, ex.delta
+    n = rows.size
+    piece = np.tile(np.arange(p), n)
+    if p == 1:                                                       # a_c = r E_c z_k
+        a = sign * np.einsum("ncb,bn->nc", RE[rows], states.z[:, steps])
+    else:
+        # piece j of pair i: a_c = (r_i E_c) (P^j z_k), by step: (m NODES, nz) (nz, p)
+        order = np.argsort(steps, kind="stable")
+        rows, steps = rows[order], steps[order]
+        each, first = np.unique(steps, return_index=True)
+        W = states(each)                                             # (n_k, nz, p)
+        R = RE[rows]
+        a = np.empty((n, NODES, p))
+        for w, lo, hi in zip(W, first, np.append(first[1:], n)):
+            a[lo:hi] = (R[lo:hi].reshape(-1, R.shape[2]) @ w).reshape(hi - lo, NODES, p)
+        a = sign * a.transpose(0, 2, 1).reshape(n * p, NODES)
     rows, steps = np.repeat(rows, p), np.repeat(steps, p)
-    piece = np.tile(np.arange(p), rows.size // p)
-    a = sign * np.einsum("ncb,bn->nc", RE[rows, piece], z[:, steps])
     start = t0 + steps * sys.dt + piece * delta
     length = np.full(rows.size, delta)
     for _ in range(DEPTH):
@@ -805,6 +988,6 @@ def _crest(d1: np.ndarray, d2: np.ndarray, g_lo: np.ndarray, g_hi: np.ndarray) -
     return s
 
 
-__all__ = ["DEPTH", "MAX_EXPANSION", "NODES", "PIECE_RATE", "RTOL", "CoarsePeaksWarning",
-           "Expansion", "Extremes", "FirstOrderHold", "HeldHistory", "OutputMap",
-           "combine", "sampled_extremes"]
+__all__ = ["DEPTH", "MAX_EXPANSION", "MAX_SEARCH", "NODES", "PIECE_RATE", "RTOL",
+           "CoarsePeaksWarning", "Expansion", "Extremes", "FirstOrderHold", "HeldHistory",
+           "OutputMap", "combine", "sampled_extremes"]

@@ -181,6 +181,163 @@ def test_random_systems_against_brute_force_sub_sampling():
         assert np.all(bottom - e.minimum <= 1e-7 * scale)
 
 
+# --- a step far too coarse for one stiff mode ------------------------------------------
+
+
+def stiff_modal_system():
+    """60 modes of 1 to 30 rad/s and a stiff one at 1000 rad/s (zeta 0.05), one input
+    (the stiff mode's modal force ``w_f^2`` per unit), on a 0.02 s step: 0.6 rad of the
+    slowest modes' phase a step and 20 rad of the stiff mode's (40 pieces). The old
+    expansion, one per piece, would have held 7.4e6 numbers (over MAX_EXPANSION)."""
+    rng = np.random.default_rng(11)
+    n, h = 60, 0.02
+    w = np.concatenate([np.sort(rng.uniform(1.0, 30.0, n)), [1000.0]])
+    zeta = np.concatenate([rng.uniform(0.0, 0.05, n), [0.05]])
+    force = np.concatenate([rng.standard_normal(n), [1000.0**2]])
+    q0 = np.concatenate([rng.standard_normal(n) / w[:n] ** 2, [0.0]])
+    v0 = np.concatenate([rng.standard_normal(n) / w[:n], [0.0]])
+    return FirstOrderHold.modal(w, zeta, force[:, None], h), w, zeta, force, q0, v0
+
+
+def modal_step_response(w, zeta, force, q0, v0, t):
+    """Closed form of ``q'' + 2 zeta w q' + w^2 q = force`` (constant) from ``q0, v0``:
+    ``q``, ``q'`` (n_modes, n_t) and the amplitude ``R`` (n_modes,) of the decaying
+    oscillation about ``force / w^2``."""
+    wd, sig = w * np.sqrt(1 - zeta**2), zeta * w
+    a = q0 - force / w**2
+    b = (v0 + sig * a) / wd
+    e = np.exp(-np.outer(sig, t))
+    c, s = np.cos(np.outer(wd, t)), np.sin(np.outer(wd, t))
+    q = (force / w**2)[:, None] + e * (a[:, None] * c + b[:, None] * s)
+    qd = e * ((b * wd - sig * a)[:, None] * c - (a * wd + sig * b)[:, None] * s)
+    return q, qd, np.hypot(a, b)
+
+
+def test_peaks_of_a_step_far_too_coarse_for_a_stiff_mode():
+    """The stiff system above under a unit step, from random initial conditions of the
+    slow modes, its samples from the closed form. Its peaks come without a warning:
+
+    - the stiff mode's deflection (static 1) overshoots to ``1 + e^{-zeta w_f t_p}`` at
+      ``t_p = pi / w_d`` (Chopra eq. 4.11), inside the first step: 1e-9 relative (the
+      closed forms' criterion), where the samples miss it by more than 1e-4;
+    - three random mixes of all the modes' ``q`` and ``q'`` are never below the closed
+      form sampled 10000 times a step (round-off: 1e-12 of the output's size) and above
+      it by no more than that sampling's miss, ``h_f^2 max|y''| / 8``, with ``|y''| <=
+      sum_m R_m w_m^2 (|c_m| + w_m |d_m|)`` (an oscillation of amplitude ``R e^{-sigma
+      t}`` has ``|q''| <= R w^2``); at their times the exact solution is their value.
+    """
+    sys, w, zeta, force, q0, v0 = stiff_modal_system()
+    assert sys.expansion().pieces == 40
+    nz = sys.generator.shape[0]
+    assert 40 * fp.NODES * nz * nz > fp.MAX_EXPANSION       # the old expansion did not fit
+    n_t, h = 41, sys.dt
+    t = np.arange(n_t) * h
+    q, qd, R = modal_step_response(w, zeta, force, q0, v0, t)
+    hist = HeldHistory(sys, np.vstack([q, qd]), np.ones((1, n_t)))
+    rng = np.random.default_rng(12)
+    n = w.size
+    C = np.zeros((4, 2 * n))
+    C[0, n - 1] = 1.0                      # the stiff mode's deflection (static 1)
+    size = np.concatenate([w[:-1] ** 2, [1.0]])      # every mode's share of order 1
+    C[1:, :n] = rng.standard_normal((3, n)) * size
+    C[1:, n:] = rng.standard_normal((3, n)) * size / w
+    out = OutputMap(C)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", fp.CoarsePeaksWarning)
+        e = hist.extremes(out)
+    wd = w[-1] * np.sqrt(1 - zeta[-1] ** 2)
+    t_p = np.pi / wd
+    overshoot = 1 + np.exp(-zeta[-1] * w[-1] * t_p)
+    assert rel(e.maximum[0], overshoot) < EXACT
+    assert e.time_of_maximum[0] == pytest.approx(t_p, abs=EXACT * t_p)
+    samples = hist.values(out)
+    assert rel(samples[0].max(), overshoot) > VISIBLE
+    # the mixes against the closed form on a grid 10000 times finer, a step at a time
+    fine = 10000
+    parts = []
+    for k in range(n_t - 1):
+        qf, qdf, _ = modal_step_response(w, zeta, force, q0, v0,
+                                         (k + np.arange(fine + 1) / fine) * h)
+        y = C[1:, :n] @ qf + C[1:, n:] @ qdf
+        parts.append(np.stack([y.max(axis=1), y.min(axis=1), np.abs(y).max(axis=1)]))
+    top, bottom, scale = np.max(parts, axis=0)[0], np.min(parts, axis=0)[1], \
+        np.max(parts, axis=0)[2]
+    curvature = (np.abs(C[1:, :n]) + np.abs(C[1:, n:]) * w) @ (R * w**2)
+    miss = (h / fine) ** 2 * curvature / 8            # 1.5e-8 to 3e-8 of the scale
+    # round-off of the outputs' terms, 1e-12 of the scale (found 4e-12 to 1e-10 above
+    # the grid: its own miss)
+    assert np.all(e.maximum[1:] >= top - 1e-12 * scale)
+    assert np.all(e.minimum[1:] <= bottom + 1e-12 * scale)
+    assert np.all(e.maximum[1:] - top <= miss + 1e-12 * scale)
+    assert np.all(bottom - e.minimum[1:] <= miss + 1e-12 * scale)
+    assert np.all(e.maximum >= samples.max(axis=1)) and np.all(e.minimum <= samples.min(axis=1))
+    at = hist.at(out, e.time_of_maximum)
+    # the same polynomial evaluated again: round-off (measured 3e-15)
+    np.testing.assert_allclose(at, e.maximum, rtol=0, atol=1e-12 * np.abs(e.maximum).max())
+
+
+def test_factorized_expansion_is_the_exponential():
+    """``sum_c E_c T_c(sigma) P^j`` against ``scipy.linalg.expm(Z s)`` at 30 random ``s``
+    in random pieces of the stiff system's 40: 1e-13 of the largest entry, in the
+    balanced coordinates whose entries are of one size (measured 3e-15: both carry the
+    rounding of the phase, ``eps w_f s`` <= 2e-15, and ``P^j`` adds ~``j eps``); and
+    ``|e^{Zs}| <= S`` on the step, but for round-off (1e-14 of the largest entry)."""
+    from numpy.polynomial import chebyshev as cheb
+    from scipy.linalg import matrix_balance
+
+    sys = stiff_modal_system()[0]
+    ex = sys.expansion()
+    E, P, S, end = ex.matrices
+    Z = sys.generator
+    _, (scale, _) = matrix_balance(Z, permute=False, separate=True)
+
+    def balanced(M):
+        return M / scale[:, None] * scale[None, :]
+
+    rng = np.random.default_rng(5)
+    for _ in range(30):
+        j, sigma = int(rng.integers(ex.pieces)), rng.uniform(-1.0, 1.0)
+        s = (j + 0.5 * (sigma + 1.0)) * ex.delta
+        T = cheb.chebvander(np.array([sigma]), fp.NODES - 1)[0]
+        got = np.tensordot(T, E, 1) @ np.linalg.matrix_power(P, j)
+        ref = expm(Z * s)
+        size = np.abs(balanced(ref)).max()
+        # the phase's rounding and j products (measured 3.4e-15)
+        assert np.abs(balanced(got - ref)).max() <= 1e-13 * size
+        # S bounds |e^{Zs}| but for the round-off of both (measured 1.7e-15)
+        assert np.all(balanced(np.abs(ref) - S) <= 1e-14 * size)
+    ref = expm(Z * sys.dt)
+    # e^{Zh} = (sum_c E_c) P^39: as the expansion (measured 1.2e-15)
+    assert np.abs(balanced(end - ref)).max() <= 1e-13 * np.abs(balanced(ref)).max()
+
+
+def test_what_does_not_fit_falls_back_to_the_samples(monkeypatch):
+    """An expansion over MAX_EXPANSION numbers, or a search over MAX_SEARCH pieces
+    (pieces per step times outputs), warns and gives the samples' extremes, exactly."""
+    sys, w, zeta, force, q0, v0 = stiff_modal_system()
+    t = np.arange(11) * sys.dt
+    q, qd, _ = modal_step_response(w, zeta, force, q0, v0, t)
+    hist = HeldHistory(sys, np.vstack([q, qd]), np.ones((1, t.size)))
+    out = OutputMap(np.eye(2 * w.size)[[w.size - 1, 3]])
+    sampled = sampled_extremes(hist.values(out), hist.t)
+    for name, value, message in (("MAX_EXPANSION", 100, "too many"),
+                                 ("MAX_SEARCH", 79, "too coarse")):
+        with monkeypatch.context() as m:
+            m.setattr(fp, name, value)
+            with pytest.warns(fp.CoarsePeaksWarning, match=message):
+                e = hist.extremes(out)
+        for a, b in zip((e.maximum, e.minimum, e.time_of_maximum, e.time_of_minimum),
+                        (sampled.maximum, sampled.minimum, sampled.time_of_maximum,
+                         sampled.time_of_minimum)):
+            np.testing.assert_array_equal(a, b)
+    # at 80 = 40 pieces x 2 outputs the search is made, and finds more than the samples
+    monkeypatch.setattr(fp, "MAX_SEARCH", 80)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", fp.CoarsePeaksWarning)
+        e = hist.extremes(out)
+    assert e.maximum[0] > sampled.maximum[0]
+
+
 def test_combine_sampled_and_input_checks():
     a = Extremes(np.array([1.0, 5.0]), np.array([-1.0, 0.0]), np.array([0.1, 0.2]),
                  np.array([0.3, 0.4]))
