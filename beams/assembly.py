@@ -11,7 +11,7 @@ from scipy import sparse
 from beams import element
 from beams.mesh import Mesh, build_mesh, station_key
 from fem import ElementTable, Supports, assemble
-from fem.compare import read_only
+from fem.compare import dataclass_eq, read_only, summary_repr
 
 if TYPE_CHECKING:
     from beams.model import StickModel
@@ -52,6 +52,10 @@ class Assembled:
     node_mass: np.ndarray
     slosh_dofs: np.ndarray
     slosh_nodes: np.ndarray
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def __post_init__(self) -> None:
         read_only(self)  # shared (memoized per model): nobody may edit it

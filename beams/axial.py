@@ -40,7 +40,7 @@ from scipy import sparse
 from beams import element
 from beams.assembly import Assembled
 from fem import ElementTable, assemble
-from fem.compare import read_only
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 
 if TYPE_CHECKING:
@@ -70,6 +70,10 @@ class AxialState:
     compression: np.ndarray
     stiffness: sparse.csr_array
     k_element: np.ndarray
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def __post_init__(self) -> None:
         read_only(self)  # shared (memoized per model): nobody may edit it

@@ -16,6 +16,7 @@ import numpy as np
 from beams import element
 from beams.model import check_station
 from fem.checks import finite
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 if TYPE_CHECKING:
@@ -38,6 +39,13 @@ class LateralLoads:
     forces: tuple[tuple[float, float], ...] = ()
     moments: tuple[tuple[float, float], ...] = ()
     distributed: tuple[np.ndarray, np.ndarray] | None = None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def stations(self) -> tuple[float, ...]:
         """Stations where the mesh needs a node for these loads."""

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fem import DofMap
+from fem.compare import dataclass_eq, read_only, summary_repr
 
 # Points closer than this fraction of the vehicle length are one point: that is
 # round-off in station arithmetic, not snapping (a real attachment 1 mm from a station
@@ -37,6 +38,13 @@ class Mesh:
     bay: np.ndarray
     dofs: DofMap
     element_dofs: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def length(self) -> np.ndarray:

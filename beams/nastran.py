@@ -86,6 +86,7 @@ import numpy as np
 
 from beams.assembly import assemble_model, line_mass_per_length
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 if TYPE_CHECKING:
@@ -127,6 +128,13 @@ class SectionMap:
     modulus: float
     shear_modulus: float
     area_from: str
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def section_map(model: StickModel, axial: bool = False, modulus: float = DEFAULT_MODULUS,
@@ -300,6 +308,13 @@ class DeckReadBack:
     n_bars: int
     n_conm2: int
     n_celas2: int
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def read_back(path: str | Path) -> DeckReadBack:

@@ -49,6 +49,7 @@ import numpy.typing as npt
 from scipy.special import jnp_zeros
 
 from fem import checks
+from fem.compare import read_only, summary_repr
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -114,6 +115,11 @@ class SloshAnalog:
     liquid_inertia: float
     fill_height: float
     axial_acceleration: float
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     @property
     def n_modes(self) -> int:

@@ -16,6 +16,7 @@ from beams.loading import checked, load_vectors
 from beams.model import check_station
 from fem import StaticOperator, static_operator, surviving_rigid_modes
 from fem.checks import finite
+from fem.compare import dataclass_eq, read_only, summary_repr
 
 if TYPE_CHECKING:
     from beams.model import StickModel
@@ -49,6 +50,13 @@ class StaticResponse:
     lateral_acceleration: np.ndarray
     pitch_acceleration: float
     vector: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     moment_convention = MOMENT_CONVENTION
     shear_convention = SHEAR_CONVENTION

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import sparse
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 
@@ -26,6 +27,10 @@ class ElementTable:
     dofs: np.ndarray
     matrices: np.ndarray
 
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
     def __post_init__(self) -> None:
         dofs, mats = np.asarray(self.dofs), np.asarray(self.matrices)
         if dofs.ndim != 2 or mats.ndim != 3 or mats.shape != (*dofs.shape, dofs.shape[1]):
@@ -35,6 +40,7 @@ class ElementTable:
             )
         if not np.all(np.isfinite(mats)):
             raise InputError("ElementTable.matrices", "non-finite entries", "must be finite")
+        read_only(self)  # its arrays as read-only views
 
 
 def assemble(n_dof: int, tables: Iterable[ElementTable]) -> sparse.csr_array:

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fem.compare import dataclass_eq
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 
@@ -29,6 +29,8 @@ class DofMap:
     node: np.ndarray
     kind: tuple[str, ...]
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     __eq__ = dataclass_eq  # by value: the generated == raises on the node array
     __hash__ = None  # type: ignore[assignment]  # holds an array
 
@@ -38,6 +40,7 @@ class DofMap:
         pairs = list(zip(self.node.tolist(), self.kind))
         if len(set(pairs)) != len(pairs):
             raise InputError("DofMap", pairs, "each (node, kind) pair must appear once")
+        read_only(self)  # its arrays as read-only views
 
     @classmethod
     def from_pairs(cls, pairs: list[tuple[int, str]]) -> DofMap:

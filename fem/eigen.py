@@ -36,6 +36,7 @@ import numpy as np
 from scipy import linalg, sparse
 from scipy.sparse import linalg as splinalg
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from fem.solve import banded_cholesky
 
@@ -89,6 +90,13 @@ class EigenSolution:
     residual: np.ndarray
     symmetric: bool
     sturm_count: int | None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def eigensolve(

@@ -19,6 +19,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import linalg as splinalg
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 
 
@@ -37,6 +38,13 @@ class StaticSolution:
 
     displacement: np.ndarray
     rigid_acceleration: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import linalg, sparse
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 
@@ -34,6 +35,10 @@ class Supports:
     spring_dofs: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     spring_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
     def __post_init__(self) -> None:
         if len(self.spring_dofs) != len(self.spring_stiffness):
             raise InputError("spring_stiffness", len(self.spring_stiffness),
@@ -41,6 +46,7 @@ class Supports:
         k = np.asarray(self.spring_stiffness, dtype=float)
         if np.any(~np.isfinite(k)) or np.any(k <= 0):
             raise InputError("spring_stiffness", k, "must be finite and > 0")
+        read_only(self)  # its arrays as read-only views
 
     def ground_stiffness(self, n_dof: int) -> sparse.csr_array:
         """Springs to ground as a sparse diagonal matrix (repeated DOFs add up)."""

@@ -117,6 +117,7 @@ from scipy import linalg, sparse
 from scipy.sparse import linalg as splinalg
 
 from fem.checks import finite_array, positive
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import MISSING, InputError, ModelError
 
 # Samples cannot represent an oscillation above the Nyquist frequency: w h > pi.
@@ -159,6 +160,13 @@ class ModalResponse:
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -244,6 +252,11 @@ class ModalTransient:
     transition: np.ndarray = field(init=False, repr=False)
     load_start: np.ndarray = field(init=False, repr=False)
     load_end: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def __init__(
         self,
@@ -410,6 +423,8 @@ class CoupledModalTransient:
     load_start: np.ndarray = field(init=False, repr=False)
     load_end: np.ndarray = field(init=False, repr=False)
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     def __post_init__(self) -> None:
         omega = _nonnegative_vector("omega", self.omega)
         damping = _damping_matrix(self.damping, omega.size)
@@ -423,6 +438,7 @@ class CoupledModalTransient:
             ("transition", transition), ("load_start", load_start), ("load_end", load_end),
         ):
             object.__setattr__(self, name, value)
+        read_only(self)  # its arrays as read-only views
 
     @property
     def n_modes(self) -> int:
@@ -722,6 +738,13 @@ class DirectResponse:
     x: np.ndarray
     xd: np.ndarray
     xdd: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def newmark(

@@ -26,6 +26,7 @@ import numpy as np
 from scipy import sparse
 
 from fem import ElementTable, Supports, assemble, eigensolve, static_solve
+from fem.compare import dataclass_eq, frozen, read_only, summary_repr
 from fem.errors import InputError, ModelError
 
 _UNIT = np.array([[1.0, -1.0], [-1.0, 1.0]])
@@ -75,14 +76,17 @@ class ModalDamping:
     zeta_launcher: np.ndarray
     zeta_free: np.ndarray
 
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
     def __post_init__(self) -> None:
         for label in ("launcher", "free", "zeta_launcher", "zeta_free"):
             a = np.array(getattr(self, label), dtype=float)
             if not np.all(np.isfinite(a)):
                 raise InputError(f"modal damping {label}", "non-finite entries",
                                  "must be finite")
-            a.setflags(write=False)
-            object.__setattr__(self, label, a)
+            object.__setattr__(self, label, frozen(a))
         n = self.zeta_launcher.size
         for label in ("launcher", "free"):
             C = getattr(self, label)
@@ -92,6 +96,7 @@ class ModalDamping:
                                  f"must be a symmetric ({n}, {n}) matrix")
         if self.zeta_free.shape != (n,):
             raise InputError("modal damping zeta_free", self.zeta_free.shape, f"must be ({n},)")
+        read_only(self)  # its arrays as read-only views
 
     def matrix(self, config: str) -> np.ndarray:
         return self.launcher if config == "launcher" else self.free
@@ -126,6 +131,10 @@ class Chain:
     dashpots: tuple[Dashpot, ...] = ()
     name: str = field(default="", compare=False)
     modal_damping: ModalDamping | None = None
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def __post_init__(self) -> None:
         m = np.asarray(self.mass, dtype=float)
@@ -169,11 +178,11 @@ class Chain:
         if self.modal_damping is not None and self.modal_damping.zeta_launcher.size != n:
             raise InputError("modal_damping", self.modal_damping.launcher.shape,
                              f"must be ({n}, {n}) matrices, one row per node")
-        m.setflags(write=False)
-        x.setflags(write=False)
+        m, x = frozen(m), frozen(x)  # views: the caller's arrays keep their flags
         object.__setattr__(self, "mass", m)
         object.__setattr__(self, "station", x)
         check_connected(self)
+        read_only(self)  # its arrays as read-only views
 
     @staticmethod
     def _check_link(kind, name, fwd, aft, value, n, strict) -> None:
@@ -377,6 +386,13 @@ class StaticState:
     launcher_compression: float
     launcher_force: float
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
 
 @dataclass(frozen=True)
 class ChainModes:
@@ -388,6 +404,13 @@ class ChainModes:
     generalized_mass: np.ndarray
     n_rigid: int
     config: str
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def omega(self) -> np.ndarray:

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import linalg, optimize
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from spring_mass.chain import Chain, Dashpot, ModalDamping
 
@@ -56,6 +57,13 @@ class DashpotCalibration:
     predicted: np.ndarray
     achieved: np.ndarray
     constants: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def approximation_error(self) -> np.ndarray:
@@ -185,6 +193,13 @@ class ModalDampingCalibration:
     target: np.ndarray
     achieved: np.ndarray
     damping: ModalDamping
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def approximation_error(self) -> np.ndarray:

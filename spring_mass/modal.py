@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 from fem.transient import ModalTransient
 from spring_mass.chain import Chain
@@ -32,6 +33,13 @@ class ModalPhase:
     x: np.ndarray
     v: np.ndarray
     a: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def modal_phase(

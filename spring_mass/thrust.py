@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fem.compare import dataclass_eq, frozen, read_only, summary_repr
 from fem.errors import InputError
 
 
@@ -21,6 +22,10 @@ class ThrustCurve:
 
     time: np.ndarray
     thrust: np.ndarray
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def __post_init__(self) -> None:
         t = np.asarray(self.time, float)
@@ -43,10 +48,10 @@ class ThrustCurve:
                              f"must be 0 when the table starts after t = 0 (at {t[0]} s): the "
                              "thrust is zero before the table, and a jump cannot be linear "
                              "between samples; start the table with a zero point")
-        t.setflags(write=False)
-        f.setflags(write=False)
+        t, f = frozen(t), frozen(f)  # views: the caller's arrays keep their flags
         object.__setattr__(self, "time", t)
         object.__setattr__(self, "thrust", f)
+        read_only(self)  # its arrays as read-only views
 
     @classmethod
     def raised_cosine(cls, full: float, rise_time: float, delay: float = 0.0,

@@ -34,6 +34,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from fem.export import to_frame
 from spring_mass.chain import Chain
@@ -83,6 +84,13 @@ class Transient:
     spring_stations: np.ndarray
     gravity: float
     peaks: SpringPeaks | None = None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def load_factor(self) -> np.ndarray:
@@ -293,6 +301,13 @@ class SpringPeaks:
     tension_time: np.ndarray
     start: float
     bound: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 @dataclass(frozen=True)
@@ -505,9 +520,6 @@ def _spring_maps(system: _System, aug: dict[str, _Augmented]):
         D2 = D1 @ a.Z
         maps[ph] = (D1, D2, D2 @ a.Z)
     return S, maps, ch.static_state().spring_preload
-
-
-
 
 
 def _spring_peaks(system: _System, runs: list[_Run], aug: dict[str, _Augmented],

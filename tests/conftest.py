@@ -108,3 +108,23 @@ def vehicle_in_units(toml, folder, system):
                      for h, c in zip(head, r.split(",", len(head) - 1))) for r in rows[1:]]
     (folder / csv.name).write_text("\n".join([rows[0], *body]) + "\n")
     return out
+
+
+PACKAGES = ("fem", "beams", "spring_mass", "loads")
+
+
+def public_classes(packages=PACKAGES) -> list:
+    """Every public class defined in the packages' modules (not those they import), for
+    the tests that sweep the API (type hints, frames, reprs and equality)."""
+    import importlib
+    import inspect
+    import pkgutil
+
+    out = []
+    for pkg in packages:
+        mod = importlib.import_module(pkg)
+        for name in [pkg] + [m.name for m in pkgutil.walk_packages(mod.__path__, pkg + ".")]:
+            for attr, obj in vars(importlib.import_module(name)).items():
+                if inspect.isclass(obj) and obj.__module__ == name and attr[0] != "_":
+                    out.append(obj)
+    return out

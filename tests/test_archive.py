@@ -31,7 +31,7 @@ import numpy as np
 import pytest
 from scipy import sparse
 
-from beams import sensor_table, track_modes
+from beams import StickModel, sensor_table, track_modes
 from fem import CoarseStepWarning, archive
 from fem.archive import archive_info, load, save
 from fem.compare import same
@@ -45,6 +45,7 @@ from loads.options import (
     ShockOptions,
     ThrustOptions,
 )
+from loads.response.recovery import integrate, load_case, modal_system, recover, transient_at
 
 # --- the results, computed once ----------------------------------------------------------
 
@@ -80,6 +81,13 @@ def results(vehicle, tmp_path_factory):
         warnings.simplefilter("ignore", CoarseStepWarning)
         thrust = release_study(vehicle, ThrustOptions(post_release=0.05, dt=5e-4))
     campaign = Campaign("archive", (make_case("modes n=3", "modes", n_modes=3),))
+    # a flight transient with the follower thrust kept, and its loads between nodes
+    beam = StickModel.uniform(10.0, 8, EI=1.0e7, KAG=np.inf, rhoA=10.0)
+    engine = dict(forces=[(10.0, 1.0)])
+    flying = modal_system(beam, 4, [engine], axial_acceleration=5.0, thrust_station=10.0)
+    t = np.arange(200) * 2e-4
+    case = load_case(beam, [engine], np.clip(t / 0.01, 0.0, 1.0), t)
+    history = integrate(flying, case, 0.02)
     out = {
         "Vehicle": vehicle,
         "Vehicle US-ft": example_vehicle("nike_tomahawk"),
@@ -109,6 +117,10 @@ def results(vehicle, tmp_path_factory):
                                        progress=False),
         "GroundWindLoads": ground_wind_loads(vehicle, GroundWindOptions(n_modes=4,
                                                                         sweep_points=0)),
+        "ModalSystem follower": flying,
+        "ModalHistory follower": history,
+        "TransientLoads follower": recover(flying, case, history),
+        "StationHistories": transient_at(flying, case, history, [2.5, 7.3]),
     }
     return out
 
@@ -119,7 +131,8 @@ RESULTS = ["Vehicle", "Vehicle US-ft", "Configuration", "Modes launcher",
            "StationValues modes", "StationValues static", "SensorTable", "ModalSystem",
            "TransientLoads", "LaunchStudy", "ReleaseStudy", "Transient", "ModesResult",
            "ShockResult", "FlightResult", "DesignLoads", "CampaignResult",
-           "GroundWindLoads"]
+           "GroundWindLoads", "ModalSystem follower", "ModalHistory follower",
+           "TransientLoads follower", "StationHistories"]
 
 
 # --- exact comparison ----------------------------------------------------------------------
@@ -181,12 +194,10 @@ def test_every_result_type_round_trips(results, name, tmp_path):
 
 
 def test_own_equality_holds_where_it_compares_values(results, tmp_path):
-    """The classes whose == compares values (dataclass_eq, or no arrays): the archive
-    keeps it; those whose == raises on arrays or compares identity are listed."""
+    """Every result's == compares values (dataclass_eq, or a generated == over fields
+    that do), so it equals a deep copy and what the archive gives back."""
     works = {n for n in RESULTS if own_eq_compares_values(results[n])}
-    print(sorted(works))
-    assert {"Vehicle", "Modes launcher", "Modes flight follower", "ModelMatrices",
-            "Configuration", "ModesResult"} <= works
+    assert works == set(RESULTS), sorted(set(RESULTS) - works)
     for n in works:
         assert load(save(results[n], tmp_path / "r.npz")) == results[n], n
 

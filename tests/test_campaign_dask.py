@@ -227,8 +227,11 @@ def test_a_case_that_kills_its_workers_is_not_done_and_the_others_are(tmp_path,
     with pytest.raises(ClusterLost) as info:
         run_campaign(c, store, scheduler=client, progress=False, worker_wait_s=HANG_S)
     err, finished = info.value, stored(c, store)
-    # a task queued behind the crashing one on its worker is given up with it
-    assert crash in err.not_done and len(err.not_done) <= 2
+    # the tasks queued on the crashing one's worker are given up with it: how many is
+    # the scheduler's choice (tasks that depend on scattered data are assigned up front,
+    # not queued: 1 or 2 of 8 on an idle machine, 4 seen under load); the other
+    # worker's cases are done
+    assert crash in err.not_done and len(err.not_done) < len(c.cases)
     assert set(err.not_done) == {x.name for x in c.cases} - finished
     assert str(err).startswith("the Dask workers kept dying while running ")
     assert f"'{crash}'" in str(err) and "(distributed gave up: KilledWorker)" in str(err)

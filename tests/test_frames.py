@@ -62,20 +62,11 @@ def test_campaign_frames(vehicle, tmp_path):
 def _table_classes():
     """Public classes of the packages with a table (``table``, ``rows``, ``to_csv``);
     fem.peaks.OutputMap's ``rows`` is a slice of a linear map, not a table."""
-    import importlib
-    import inspect
-    import pkgutil
+    from fem.peaks import OutputMap
+    from tests.conftest import public_classes
 
-    out = []
-    for pkg in ("fem", "beams", "spring_mass", "loads"):
-        mod = importlib.import_module(pkg)
-        for name in [pkg] + [m.name for m in pkgutil.walk_packages(mod.__path__, pkg + ".")]:
-            for attr, obj in vars(importlib.import_module(name)).items():
-                if (inspect.isclass(obj) and obj.__module__ == name and attr[0] != "_"
-                        and (name, attr) != ("fem.peaks", "OutputMap")
-                        and any(hasattr(obj, a) for a in ("table", "rows", "to_csv"))):
-                    out.append(obj)
-    return out
+    return [c for c in public_classes() if c is not OutputMap
+            and any(hasattr(c, a) for a in ("table", "rows", "to_csv"))]
 
 
 def test_every_table_like_result_has_to_frame():

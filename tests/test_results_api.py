@@ -81,3 +81,101 @@ def test_each_slosh_mode_is_named_by_its_own_tank(config, time):
     if config == "launcher":  # why the displacement is not used
         by_displacement = np.argmax(np.abs(modes.slosh_displacement[:, slosh]), axis=0)
         assert len(set(by_displacement.tolist())) < 4
+
+
+# --- every result: a one-line repr and == by value (issue 16, item 7) ----------------
+
+def _dataclasses():
+    import dataclasses
+
+    from tests.conftest import public_classes
+
+    return [c for c in public_classes() if dataclasses.is_dataclass(c)]
+
+
+def _holds_arrays(cls) -> bool:
+    import dataclasses
+    import typing
+
+    hints = typing.get_type_hints(cls)
+    return any("ndarray" in repr(hints[f.name]) for f in dataclasses.fields(cls))
+
+
+def test_no_dataclass_of_arrays_keeps_the_generated_repr_or_eq():
+    """A generated repr prints every array (0.5 MB for a release study) and a generated
+    == raises on arrays: each public dataclass holding arrays has its own repr (a
+    summary) and == by value, or no == at all (eq=False: identity)."""
+    from fem.compare import dataclass_eq
+
+    generated_repr, raising_eq = [], []
+    for cls in filter(_holds_arrays, _dataclasses()):
+        if hasattr(cls.__dict__.get("__repr__"), "__wrapped__"):  # dataclass's own
+            generated_repr.append(cls.__qualname__)
+        if cls.__dataclass_params__.eq and cls.__eq__ is not dataclass_eq:
+            raising_eq.append(cls.__qualname__)
+    assert not generated_repr and not raising_eq, (generated_repr, raising_eq)
+
+
+def test_analysis_results_print_a_line_and_compare_by_value():
+    from loads.analyses.ground_wind import ground_wind_loads
+    from loads.analyses.modes import modes_analysis
+    from loads.analyses.release import launch_in_wind
+
+    results = (modes_analysis(VEHICLE, config="launcher", n_modes=4),
+               ground_wind_loads(VEHICLE, n_modes=4),
+               launch_in_wind(VEHICLE, n_modes=4, constrained_modes=1, duration=0.1))
+    for r in results:
+        text = repr(r)
+        # the fields, each an array's shape or a nested result's class: a few hundred
+        # characters (was 1 kB to 0.5 MB)
+        assert len(text) < 800 and "array(" not in text and "\n" not in text, text
+        twin = copy(r)
+        assert twin == r and not (twin != r)
+    gw = results[1]
+    assert replace(gw, zeta=gw.zeta * 2.0) != gw  # a changed field is seen
+
+
+def _arrays(obj, seen=None):
+    """Every numpy array a result holds: its public fields (a private one is a cache of
+    the object's own), nested results, tuples, dicts."""
+    import dataclasses
+
+    seen = set() if seen is None else seen
+    if id(obj) in seen:
+        return
+    seen.add(id(obj))
+    if isinstance(obj, np.ndarray):
+        yield obj
+    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        for f in dataclasses.fields(obj):
+            if not f.name.startswith("_"):
+                yield from _arrays(getattr(obj, f.name), seen)
+    elif isinstance(obj, (tuple, list)):
+        for v in obj:
+            yield from _arrays(v, seen)
+    elif isinstance(obj, dict):
+        for v in obj.values():
+            yield from _arrays(v, seen)
+
+
+def test_results_hold_read_only_arrays_and_leave_the_callers_alone():
+    """No array of a result can be edited in place (it may be shared: modes are memoized
+    per model); a result built from the caller's arrays holds read-only views of them
+    and leaves the caller's own arrays writeable."""
+    from loads.analyses.release import launch_in_wind
+    from spring_mass.thrust import ThrustCurve
+
+    study = launch_in_wind(VEHICLE, n_modes=4, constrained_modes=1, duration=0.1)
+    held = list(_arrays(study))
+    assert len(held) > 50 and not [a.shape for a in held if a.flags.writeable]
+    t, f = np.array([0.0, 0.1, 0.3]), np.array([0.0, 5.0e5, 1.0e6])
+    curve = ThrustCurve(t, f)
+    assert t.flags.writeable and f.flags.writeable
+    with pytest.raises(ValueError, match="read-only"):
+        curve.thrust[0] = 1.0
+    from beams import StickModel
+
+    x, ei = np.array([0.0, 1.0, 2.0]), np.array([1.0e6, 2.0e6])
+    model = StickModel(stations=x, EI=ei, KAG=[1e6, 1e6], rhoA=[1.0, 1.0], rhoI=[0.0, 0.0])
+    assert x.flags.writeable and ei.flags.writeable
+    assert not (model.stations.flags.writeable or model.EI.flags.writeable)

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from beams.conventions import node_section
+from fem.compare import summary_repr
 from fem.errors import ModelError
 from loads.environment.flight_condition import FlightCondition
 from loads.environment.spectra import GustSpectrum
@@ -72,6 +73,8 @@ class FlightResult:
     gust_length: float
     station: float | None
     skipped: str = ""
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def rms_at(self, station: float) -> float:
         if self.random is None:

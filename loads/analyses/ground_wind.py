@@ -54,6 +54,7 @@ from beams.conventions import node_section
 from beams.modes import Modes
 from beams.static import StaticResponse
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 from loads.environment.spectra import InputPSD, StrouhalSpectrum
 from loads.environment.wind import WindLoading, WindProfile, wind_loading
@@ -135,6 +136,13 @@ class GroundWindLoads:
     options: GroundWindOptions | None = None
     support_stations: tuple[float, ...] = ()
     support_names: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def base_section(self) -> tuple[int, int]:
@@ -360,6 +368,13 @@ class SpeedSweep:
     oscillatory_drag: np.ndarray
     oscillatory_lift: np.ndarray
     resultant: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def sweep_speeds(units: UnitSystem, options: GroundWindOptions) -> np.ndarray:

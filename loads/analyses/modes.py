@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from beams.modes import Modes
+from fem.compare import summary_repr
 from loads.frames import to_frame
 from loads.options import ModesOptions, merged
 from loads.units import UnitSystem
@@ -54,6 +55,8 @@ class ModesResult:
     options: ModesOptions
     configuration: Configuration
     modes: Modes
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def rows(self) -> list[ModeRow]:
         mass = self.configuration.mass

@@ -72,6 +72,7 @@ from beams.loading import LateralLoads, checked
 from beams.model import StickModel
 from beams.modes import Modes
 from fem import CoarseStepWarning, checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from fem.peaks import Extremes, FirstOrderHold, HeldHistory, OutputMap, combine
 from loads.analyses.ground_wind import (
@@ -160,6 +161,13 @@ class ReleasePhase:
     system: ModalSystem
     static_displacement: np.ndarray
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
     @property
     def frequencies(self) -> np.ndarray:
         """(n_modes,) elastic frequencies (Hz) of the phase's kept modes."""
@@ -184,6 +192,13 @@ class ReleaseStart:
     moment: np.ndarray
     shear: np.ndarray
     wind_after_release: bool
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 @dataclass(frozen=True)
@@ -216,6 +231,13 @@ class ReleaseResponse:
     peak_moment_time: np.ndarray
     peak_shear_time: np.ndarray
     loads: TransientLoads
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 @dataclass(frozen=True)
@@ -250,6 +272,8 @@ class LaunchStudy:
     schedule: tuple[SupportRelease, ...] = ()
     phases: tuple[ReleasePhase, ...] = ()
     liftoff_acceleration: float | None = None
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     @property
     def element_x(self) -> np.ndarray:

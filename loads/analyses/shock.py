@@ -53,6 +53,7 @@ from typing import Any
 import numpy as np
 
 from beams.modes import Modes
+from fem.compare import summary_repr
 from fem.errors import InputError
 from fem.peaks import FirstOrderHold, HeldHistory, OutputMap, combine
 from fem.transient import ModalTransient
@@ -143,6 +144,8 @@ class ShockResult:
     summary: Conservatism
     spectra: dict[str, shock_spectra.ShockSpectrum]
     notes: tuple[str, ...] = ()
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def station_rows(self) -> list[StationRow]:
         """Moment at the aft end of every element: exact peak and the four estimates."""

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.peaks import Extremes, FirstOrderHold, HeldHistory, OutputMap
 from fem.transient import ModalTransient
 from loads.frames import to_frame
@@ -61,6 +62,13 @@ class ReleaseCase:
     max_compression: np.ndarray
     max_tension: np.ndarray
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
 
 @dataclass(frozen=True)
 class ReleaseStudy:
@@ -76,6 +84,13 @@ class ReleaseStudy:
     step_modal: np.ndarray
     units: UnitSystem | None = None
     options: ThrustOptions | None = None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def spring_names(self) -> tuple[str, ...]:

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from loads.campaign.runner import CampaignResult
 from loads.campaign.spec import Case
@@ -49,6 +50,13 @@ class Envelope:
     min_case: tuple[str, ...]
     cases: tuple[str, ...] = ()
     unit: str = ""
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def to_frame(self) -> Any:
         """:meth:`rows` as a pandas DataFrame (``attrs["units"]`` labels the values)."""

@@ -24,6 +24,7 @@ from typing import Any
 from tqdm.auto import tqdm
 
 from fem import checks
+from fem.compare import summary_repr
 from loads.campaign.cases import ANALYSES, CaseOutput
 from loads.campaign.dask_backend import on_dask
 from loads.campaign.spec import Campaign, Case
@@ -82,6 +83,8 @@ class CampaignResult:
     store: Path
     failed: tuple[str, ...] = ()
     pending: tuple[str, ...] = ()
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def entries(self) -> list[tuple[Case, Record]]:
         return list(zip(self.campaign.cases, self.records))

@@ -38,6 +38,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from fem.compare import summary_repr
 from fem.errors import MISSING, InputError
 from loads.campaign.cases import ANALYSES, OPTIONS
 from loads.campaign.dispersions import MonteCarlo, monte_carlo_from
@@ -106,6 +107,8 @@ class Campaign:
     regions: tuple[Region, ...] = ()
     monte_carlo: tuple[MonteCarlo, ...] = ()
     statistics: StatisticsSpec = field(default_factory=lambda: StatisticsSpec())
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def __post_init__(self) -> None:
         names = [c.name for c in self.cases]

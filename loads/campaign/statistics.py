@@ -29,6 +29,7 @@ import numpy as np
 from scipy import stats
 
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 from fem.export import to_frame
 
@@ -182,6 +183,13 @@ class LimitAt:
     cases_needed: int
     not_normal: np.ndarray | None = None
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
 
 @dataclass(frozen=True)
 class OutputStatistics:
@@ -201,6 +209,13 @@ class OutputStatistics:
     limits: tuple[LimitAt, ...]
     cases: tuple[str, ...] = ()
     unit: str = ""
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def rows(self) -> list[dict]:
         """One row per station: mean, std, max, governing case and every limit."""

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 QUANTITIES = ("moment", "shear", "compression", "tension")
@@ -52,6 +53,10 @@ class LoadEvent:
     description: str = ""
     present: np.ndarray | None = None
 
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise InputError("event name", self.name, "must be non-empty text")
@@ -84,6 +89,7 @@ class LoadEvent:
                 raise InputError(f"event '{self.name}' {q}_when", len(when),
                                  f"needs one text per station ({x.size})")
             object.__setattr__(self, f"{q}_when", tuple(when))
+        read_only(self)  # its arrays as read-only views
 
 
 @dataclass(frozen=True)
@@ -93,6 +99,13 @@ class Governing:
     values: np.ndarray
     event: tuple[str, ...]
     when: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 @dataclass(frozen=True)
@@ -108,6 +121,13 @@ class DesignEnvelope:
     shear: Governing | None
     compression: Governing
     tension: Governing
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def governing_events(self, quantity: str = "moment") -> list[tuple[float, float, str]]:
         """Runs of stations governed by one event: ``(x_from, x_to, event)`` nose to

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 #: Factors of safety of NASA-STD-5001B for metallic flight structure verified by test.
@@ -56,6 +57,13 @@ class LineLoads:
     stations: np.ndarray
     compression: np.ndarray
     tension: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def line_loads(stations, axial, moment, radius, pressure=0.0) -> LineLoads:

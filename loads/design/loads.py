@@ -30,6 +30,7 @@ import numpy as np
 
 from beams.assembly import assemble_model
 from beams.axial import axial_state
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from loads.analyses.flight import flight_analysis, flight_condition
 from loads.analyses.ground_wind import ground_wind_loads
@@ -63,6 +64,13 @@ class Sections:
     value: np.ndarray
     when: np.ndarray
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
     @classmethod
     def static(cls, element_x: np.ndarray, value: np.ndarray, when: str = "") -> Sections:
         return cls(np.asarray(element_x, float), np.asarray(value, float),
@@ -79,6 +87,8 @@ class Lateral:
     shear: Sections | None
     note: str
 
+    __repr__ = summary_repr  # one line, not the arrays
+
 
 @dataclass(frozen=True)
 class Axial:
@@ -87,6 +97,8 @@ class Axial:
     compression: Sections
     tension: Sections
     note: str
+
+    __repr__ = summary_repr  # one line, not the arrays
 
 
 # --- the results ------------------------------------------------------------------------
@@ -147,6 +159,13 @@ class DesignLoads:
     margins: tuple[BayMargin, ...]
     bay_stations: np.ndarray
     allowables: Allowables | None = None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def governing_margins(self) -> list[BayMargin]:
         """Per bay, the event of its least margin (or of its largest compression line

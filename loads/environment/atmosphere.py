@@ -42,6 +42,7 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline, PPoly
 
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from loads.units import SI, UnitSystem
 
@@ -63,6 +64,13 @@ class AtmosphereState:
     pressure: np.ndarray
     temperature: np.ndarray
     speed_of_sound: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def _altitude_m(altitude: ArrayLike, units: UnitSystem) -> tuple[np.ndarray, np.ndarray]:
@@ -145,10 +153,13 @@ class AtmosphereSpline:
     top: np.ndarray
     scale: float
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     def __post_init__(self) -> None:
         # the SI values of the units, looked up once: the right-hand side's hot path
         object.__setattr__(self, "_si", tuple(self.units.factor(k) for k in
                                               ("length", "density", "velocity")))
+        read_only(self)  # its arrays as read-only views
 
     def __call__(self, altitude: ArrayLike) -> AtmosphereState:
         h, h_m = _altitude_m(altitude, self.units)

@@ -27,6 +27,7 @@ import numpy as np
 from scipy import signal as sps
 
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 from loads.options import PulseShape
 
@@ -60,6 +61,13 @@ class GroundRecord:
     family: str
     acceleration: np.ndarray
     sample_rate: float
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def duration(self) -> float:

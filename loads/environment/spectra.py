@@ -49,6 +49,7 @@ from scipy.integrate import trapezoid  # numpy < 2 has no np.trapezoid
 from scipy.special import erf
 
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 from loads.options import Turbulence
 
@@ -81,6 +82,13 @@ class InputPSD:
     features: tuple[tuple[float, float], ...]
     mean_square: float
     label: str
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def __call__(self, omega: np.ndarray) -> np.ndarray:
         return self.function(np.asarray(omega, float))

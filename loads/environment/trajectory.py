@@ -80,6 +80,7 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import BSpline
 
 from fem import checks
+from fem.compare import dataclass_eq, frozen, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from loads.environment.atmosphere import (
     AtmosphereSpline,
@@ -114,6 +115,13 @@ class FlightState:
     mass: np.ndarray | None = None
     axial_acceleration: np.ndarray | None = None
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
     @property
     def dynamic_pressure(self) -> np.ndarray:
         """``q = rho V^2 / 2`` (force/length^2)."""
@@ -143,8 +151,7 @@ def _column(name: str, values: Any, n: int, bound: str | None) -> np.ndarray:
         if rows.size:
             i = int(rows[0])
             raise InputError(f"{name}[{i}]", a[i], expected)
-    a.setflags(write=False)
-    return a
+    return frozen(a)  # a view: the caller's array keeps its flags
 
 
 def _times(values: Any, strict: bool) -> np.ndarray:
@@ -191,6 +198,8 @@ class Trajectory:
     mass: np.ndarray | None = None
     axial_acceleration: np.ndarray | None = None
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     def __post_init__(self) -> None:
         if not isinstance(self.units, UnitSystem):
             raise InputError("units", self.units, "must be a loads.units.UnitSystem")
@@ -204,6 +213,7 @@ class Trajectory:
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, _column(name, getattr(self, name), t.size,
                                                        bound))
+        read_only(self)  # its arrays as read-only views
 
     @classmethod
     def from_table(cls, units: UnitSystem, time: ArrayLike, velocity: ArrayLike,
@@ -324,6 +334,8 @@ class Drag:
     reference_area: float
     cd: float | ArrayLike
     mach: ArrayLike | None = None
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def __post_init__(self) -> None:
         checks.positive("reference_area", self.reference_area)

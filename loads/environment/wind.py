@@ -19,6 +19,7 @@ from scipy.integrate import trapezoid  # numpy < 2 has no np.trapezoid
 
 from beams.assembly import assemble_model
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 
@@ -117,6 +118,13 @@ class WindLoading:
     drag_coefficient: float
     air_density: float
     profile: WindProfile
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def describe(self, length: str = "") -> str:
         return self.profile.describe(length)

@@ -187,6 +187,7 @@ from scipy.integrate import trapezoid  # numpy < 2 has no np.trapezoid
 
 from beams.model import StickModel, check_station
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from loads.environment.aerodynamics import normal_force_slope
 from loads.environment.flight_condition import FlightCondition
@@ -289,6 +290,13 @@ class FlightModel:
     A: np.ndarray
     B: np.ndarray
     state_names: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def n_modes(self) -> int:

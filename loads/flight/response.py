@@ -64,6 +64,7 @@ from scipy.integrate import solve_ivp
 
 from beams.conventions import node_section
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from fem.peaks import Extremes, FirstOrderHold, HeldHistory, OutputMap, sampled_extremes
 from fem.transient import uniform_step
@@ -119,6 +120,13 @@ class GustTimeResponse:
     exact: HeldHistory | None = None
     moment_map: OutputMap | None = None
     shear_map: OutputMap | None = None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def at(self, station: float, what: str = "moment") -> np.ndarray:
         """History at the section just aft of node ``station`` of ``moment``,
@@ -323,6 +331,13 @@ class RandomGustLoads:
     n_points: int
     cutoff: float
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
 
 def random_gust_loads(model: FlightModel, spectrum: GustSpectrum,
                       cutoff: float | None = None) -> RandomGustLoads:
@@ -414,6 +429,13 @@ class LimitCycle:
     peak_linear: np.ndarray
     ratio: np.ndarray
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
 
 def limit_cycle(model: FlightModel, law: RateDamping, alpha_g_t: np.ndarray,
                 t: np.ndarray, window: float = 1.0) -> LimitCycle:
@@ -487,6 +509,13 @@ class SteadyWindLoads:
     alpha_T: float
     delta: float
     lateral_acceleration: float
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def steady_wind_loads(model: FlightModel, alpha_w: float) -> SteadyWindLoads:

@@ -51,6 +51,7 @@ import control as ct
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from fem.compare import dataclass_eq, read_only, summary_repr
 from loads.flight.model import FlightModel
 from loads.vehicle.control import ControlSystem
 
@@ -209,6 +210,13 @@ class StabilityTable:
     loop: str = "closed"
     note: str = ""
     airframe: AirframeStability | None = None
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def as_json(self) -> dict[str, Any]:
         return {

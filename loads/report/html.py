@@ -23,6 +23,7 @@ from typing import Any
 
 from tqdm.auto import tqdm
 
+from fem.compare import summary_repr
 from loads.options import Options
 from loads.report.output import Output
 from loads.report.sections import (
@@ -50,6 +51,8 @@ class SectionRun:
     error: str = ""
     trace: str = ""
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     @property
     def ok(self) -> bool:
         return self.status != "failed"
@@ -63,6 +66,8 @@ class ReportRun:
     sections: tuple[SectionRun, ...]
     html: Path
     version: str
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     @property
     def ok(self) -> bool:

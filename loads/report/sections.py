@@ -11,6 +11,7 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
+from fem.compare import summary_repr
 from fem.errors import InputError, ModelError
 from loads.analyses.flight import flight_analysis
 from loads.analyses.ground_wind import GroundWindLoads, ground_wind_loads, resultant_vs_speed
@@ -62,6 +63,8 @@ class Analysis:
     options: type[Options]
     applies: Callable[[Vehicle, Any], str | None]
     run: Callable[[Vehicle, Any, Path, Done], tuple[Any, Output]]
+
+    __repr__ = summary_repr  # one line, not the arrays
 
 
 def _needs_launcher(vehicle: Vehicle, options: Any = None) -> str | None:
@@ -192,6 +195,8 @@ class Section:
     title: str
     analysis: Analysis
     options: Options
+
+    __repr__ = summary_repr  # one line, not the arrays
 
 
 #: The report's sections by default, in the order they run ("modes" expands to the

@@ -42,6 +42,7 @@ import numpy as np
 from beams.model import StickModel
 from beams.modes import Modes
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 from loads.environment.aerodynamics import normal_force_slope
 from loads.environment.flight_condition import FlightCondition
@@ -79,6 +80,13 @@ class GustResponse:
     rms_shear: np.ndarray
     normal_force_total: float
     covariance: ModalCovariance
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def open_loop_gust(model: StickModel, modes: Modes, thrust_station: float | None,

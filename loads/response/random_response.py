@@ -67,6 +67,7 @@ from beams import element
 from beams.assembly import assemble_model
 from beams.model import StickModel
 from beams.modes import Modes
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from loads.environment.spectra import InputPSD
 
@@ -148,6 +149,13 @@ class ModalLoad:
     matrix: np.ndarray
     modal_force: np.ndarray
     correlation_length: float
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def modal_load(modes: Modes, model: StickModel, stations: np.ndarray,
@@ -239,6 +247,13 @@ class ModalCovariance:
     c0: np.ndarray
     c2: np.ndarray
     n_points: int
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def mean_square(self, recovery: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(m0, m2)`` of responses ``r = recovery @ q``; ``recovery`` (..., n)."""
@@ -338,6 +353,13 @@ class RandomResponse:
     moment_m2: np.ndarray
     shear_m2: np.ndarray
     covariance: ModalCovariance
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def rms_moment(self) -> np.ndarray:

@@ -81,10 +81,21 @@ samples for histories linear between them, so :meth:`TransientLoads.peak_moment`
 the true peak of that continuous moment (:mod:`fem.peaks`), not the largest sample
 (which misses a crest by up to ``1 - cos(pi / 20)`` = 1.2 % at 20 samples per period).
 A direct (Newmark) solution has no such description: its peaks are the samples'.
+
+Values anywhere
+---------------
+The same sums hold at any station: :func:`transient_at` evaluates the modal fields
+(:func:`beams.sampling.modes_at`) and each pattern's pseudostatic fields
+(:func:`beams.sampling.static_at`) there, with the element's own shape functions and
+balance, and sums them as :func:`recover` does at the element ends (to which it reduces at
+a node). Moments between nodes converge at the element's rate, 4 for the Hermite element
+(tests/test_transient_anywhere.py), where straight lines between nodes converge at 2.
+Its histories are the samples'; peaks between samples are reported at element ends only.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -92,12 +103,14 @@ from scipy import sparse
 
 from beams.assembly import Assembled, assemble_model
 from beams.axial import axial_condition
-from beams.conventions import node_section, section_loads
+from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
 from beams.loading import LateralLoads, checked, load_vectors
 from beams.model import StickModel
 from beams.modes import Modes
+from beams.sampling import QUANTITIES, StationValues, locate, modes_at, static_at
+from beams.static import StaticResponse
 from fem import newmark, solve_modal, surviving_rigid_modes
-from fem.compare import dataclass_eq
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from fem.peaks import (
     Extremes,
@@ -127,6 +140,13 @@ class LoadCase:
     patterns: tuple[LateralLoads, ...]
     histories: np.ndarray
     dt: float
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def t(self) -> np.ndarray:
@@ -188,8 +208,10 @@ class ModalSystem:
     thrust_station: float | None = None
     rigid_coupling: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
-    # ==: by value, arrays included (the generated one raises on arrays)
-    __eq__ = dataclass_eq
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
     __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def __repr__(self) -> str:
@@ -230,16 +252,14 @@ def modal_system(model: StickModel, n_modes: int, patterns, axial_acceleration: 
         coupling = np.triu(modes.left_vectors[:, :r].T @ (K @ modes.vectors[:, :r]), 1)
     p = np.empty((modes.n, len(pats)))
     sm, ss = [], []
-    for k, pat in enumerate(pats):
+    statics = _pattern_statics(model, modes, asm, pats, axial_acceleration, thrust_station,
+                               extra)
+    for k, (pat, (st, beta)) in enumerate(zip(pats, statics)):
         F, _ = load_vectors(asm, pat)
         p[:, k] = modes.left_vectors.T @ F
-        st = model.static(pat.forces, pat.moments, pat.distributed, axial_acceleration,
-                          thrust_station, stations=extra)
-        _same_mesh(modes.x, st.x, "static solution")
         moment, shear = st.moment, st.shear
         if modes.follower:
             # x_s = x_b - X_r beta: the left mean axes of mode acceleration
-            beta = modes.left_vectors[:, :r].T @ (asm.mass @ st.vector)
             moment = moment - modes.moment[:, :, :r] @ beta
             shear = shear - modes.shear[:, :, :r] @ beta
         sm.append(moment)
@@ -252,6 +272,25 @@ def modal_system(model: StickModel, n_modes: int, patterns, axial_acceleration: 
         axial_acceleration=float(axial_acceleration), thrust_station=thrust_station,
         rigid_coupling=coupling,
     )
+
+
+def _pattern_statics(model: StickModel, modes: Modes, asm: Assembled,
+                     patterns: tuple[LateralLoads, ...], a: float,
+                     thrust_station: float | None, stations: tuple[float, ...]
+                     ) -> list[tuple[StaticResponse, np.ndarray]]:
+    """Each pattern's static response (inertia relief if free) on the modes' mesh, and
+    ``beta = Y_r^T M x_b`` (n_rigid,), its rigid offset from the left mean axes of mode
+    acceleration (module docstring, "Follower thrust"; zeros unless follower modes)."""
+    r = modes.n_rigid
+    out = []
+    for pat in patterns:
+        st = model.static(pat.forces, pat.moments, pat.distributed, a, thrust_station,
+                          stations=stations)
+        _same_mesh(modes.x, st.x, "static solution")
+        beta = (modes.left_vectors[:, :r].T @ (asm.mass @ st.vector) if modes.follower
+                else np.zeros(r))
+        out.append((st, beta))
+    return out
 
 
 def _stiffness(model: StickModel, asm: Assembled, a: float, thrust_station: float | None
@@ -311,6 +350,8 @@ class LoadPiece:
     moment: OutputMap
     shear: OutputMap
 
+    __repr__ = summary_repr  # one line, not the arrays
+
 
 @dataclass(frozen=True)
 class TransientLoads:
@@ -335,6 +376,13 @@ class TransientLoads:
     method: str
     n_modes: int
     exact: tuple[LoadPiece, ...] = ()
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def moment_extremes(self) -> Extremes:
         """(n_elements, 2) largest and smallest moment over ``[t[0], t[-1]]`` and when:
@@ -412,6 +460,13 @@ class ModalHistory:
     qd_rigid: np.ndarray | None = None
     qdd_rigid: np.ndarray | None = None
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
 
 def _check_case(system: ModalSystem, case: LoadCase) -> None:
     if len(case.patterns) != len(system.patterns):
@@ -459,14 +514,10 @@ def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
     """Section loads from the first ``n_modes`` elastic modes (default: all solved);
     under a follower thrust with the rigid pair's loads ``m_r q_r`` too (``history``
     from :func:`integrate`, which carries them)."""
-    if method not in METHODS:
-        raise InputError("method", method, f"must be one of {METHODS}")
+    _check_method(method)
     md = system.modes
     el = system.elastic
-    n_avail = el.stop - el.start
-    n = n_avail if n_modes is None else int(n_modes)
-    if not 0 <= n <= n_avail:
-        raise InputError("n_modes", n_modes, f"must lie in [0, {n_avail}] elastic modes")
+    n = _mode_count(system, n_modes)
     # checked before any work: a follower history must carry the rigid pair
     q_r = _rigid_history(system, history)[0] if md.follower else None
     keep = slice(el.start, el.start + n)
@@ -485,6 +536,236 @@ def recover(system: ModalSystem, case: LoadCase, history: ModalHistory,
     piece = LoadPiece(held_history(system, case, history), *load_maps(system, n, method))
     return TransientLoads(t=history.t, element_x=md.element_x, moment=moment, shear=shear,
                           method=method, n_modes=n, exact=(piece,))
+
+
+@dataclass(frozen=True)
+class StationHistories:
+    """A recovered transient at stations anywhere on the beam (:func:`transient_at`),
+    from the elements holding them.
+
+    Attributes
+    ----------
+    t : (n_steps,) s
+    station : (k,) the stations asked for (m)
+    element, xi : (k,) the element holding each station and the position in it, 0 at its
+        forward end and 1 at its aft end (at a node, the element just ``side`` of it)
+    deflection, rotation, slope : (k, n_steps) the elastic deflection ``u`` (m), section
+        rotation ``psi`` and axis slope ``du/dx`` (rad), ``X_e q_e``: rigid-body motion
+        left out (see :func:`transient_at`); None where not asked for
+    moment, shear : (k, n_steps) N m and N, sign conventions :attr:`moment_convention`
+        and :attr:`shear_convention`; None where not asked for
+    quantities : the names computed
+    method : ``"mode_acceleration"`` or ``"mode_displacement"``
+    n_modes : elastic modes summed
+    """
+
+    t: np.ndarray
+    station: np.ndarray
+    element: np.ndarray
+    xi: np.ndarray
+    deflection: np.ndarray | None
+    rotation: np.ndarray | None
+    slope: np.ndarray | None
+    moment: np.ndarray | None
+    shear: np.ndarray | None
+    quantities: tuple[str, ...]
+    method: str
+    n_modes: int
+
+    moment_convention = MOMENT_CONVENTION
+    shear_convention = SHEAR_CONVENTION
+
+    def __post_init__(self) -> None:
+        read_only(self)
+
+    __eq__ = dataclass_eq
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
+    def __repr__(self) -> str:
+        return (f"StationHistories({self.station.size} stations x {self.t.size} steps: "
+                f"{', '.join(self.quantities)}; {self.method}, {self.n_modes} elastic modes)")
+
+
+def transient_at(system: ModalSystem, case: LoadCase, history: ModalHistory, stations,
+                 method: str = "mode_acceleration", n_modes: int | None = None,
+                 what: Sequence[str] | str = ("moment", "shear"), side: str = "aft"
+                 ) -> StationHistories:
+    r"""Histories of a recovered transient at ``stations`` anywhere on the beam, not only
+    at nodes: each from the element holding it, with the element's own shape functions
+    and balance (:mod:`beams.sampling`), not a straight line between the nodes.
+
+    Both recoveries are sums of fixed spatial fields times histories, so a value at a
+    station is the same sum of the fields' values there:
+
+    .. math::  M(x, t) = \sum_k M_{s,k}(x) g_k(t) - \sum_n m_n(x) c_n(t)
+               + \sum_r m_r(x) q_r(t)  \quad	ext{(mode acceleration)}, \qquad
+               M(x, t) = \sum_n m_n(x) q_n(t) + \sum_r m_r(x) q_r(t)
+               \quad	ext{(mode displacement)},
+
+    with ``c_n = (q_n'' + 2 zeta_n w_n q_n') / w_n^2`` (:func:`acceleration_terms`), the
+    modal loads ``m_n(x)`` from :func:`beams.sampling.modes_at` and the pseudostatic
+    ``M_{s,k}(x)`` from :func:`beams.sampling.static_at` on pattern ``k``'s static
+    response, re-solved here as :func:`modal_system` solved it and checked against the
+    system's element-end static loads; under a follower thrust it is moved to the left
+    mean axes, ``- m_r(x) beta_k``, and the rigid pair's loads ``m_r q_r`` join (module
+    docstring, "Follower thrust"; the sum over ``r`` is empty otherwise). The station
+    recovery is linear in the element's DOFs, accelerations and loads, so this is the
+    value of the summed field at ``x``; at a node it is :func:`recover`'s element-end
+    value on the section ``side`` of it (to round-off). The shear, and with ``what`` the
+    deflection, rotation and slope, are the same sums of their own fields.
+
+    The fields are the *elastic* ones, ``u = X_e q_e``: the deflection relative to the
+    modes' mean axes (the left ones under a follower thrust), what bends the beam; the
+    rigid-body motion is not integrated for a vehicle without follower thrust, and is
+    left out under one too, so that both mean the same. With every mode kept both
+    methods give the same deflection.
+
+    Parameters
+    ----------
+    system, case, history, method, n_modes : as in :func:`recover`.
+    stations : station or sequence of stations on the beam (m; need not be nodes).
+    what : names among ``"deflection", "rotation", "slope", "moment", "shear"``.
+    side : at a node, the section just ``"aft"`` or just ``"fwd"`` of it.
+
+    Returns
+    -------
+    StationHistories
+        Arrays (n_stations, n_steps).
+
+    Example
+    -------
+    A free beam under an engine force ramp; 3.3 m is inside an element, 5.0 m a node:
+
+    >>> import numpy as np
+    >>> from beams import StickModel
+    >>> model = StickModel.uniform(10.0, 8, EI=2.0e7, KAG=5.0e8, rhoA=120.0)
+    >>> engine = dict(forces=[(10.0, 1.0e3)])
+    >>> system = modal_system(model, 4, [engine])
+    >>> t = np.linspace(0.0, 0.2, 201)
+    >>> case = load_case(model, [engine], np.clip(t / 0.02, 0.0, 1.0), t)
+    >>> history = integrate(system, case, zeta=0.02)
+    >>> v = transient_at(system, case, history, [3.3, 5.0])
+    >>> v.moment.shape
+    (2, 201)
+    >>> node = recover(system, case, history).moment_at(5.0)
+    >>> bool(np.abs(v.moment[1] - node).max() <= 1e-9 * np.abs(node).max())
+    True
+    """
+    _check_method(method)
+    n = _mode_count(system, n_modes)
+    names = _quantity_names(what)
+    _check_case(system, case)
+    md, model = system.modes, system.model
+    x, e, xi = locate(md.x, stations, side)
+    _check_history(system, history, case.histories.shape[1])
+    q_r = _rigid_history(system, history)[0] if md.follower else None
+    if md.follower:
+        _check_follower(system)
+    modal = modes_at(md, model, x, names, side)                 # (k, n_modes) each
+    keep = slice(system.elastic.start, system.elastic.start + n)
+    r = md.n_rigid
+    if method == "mode_acceleration":
+        static = _statics_at(system, modal, x, names, side)    # (k, n_patterns) each
+        c = acceleration_terms(system, history, n)
+    out: dict[str, np.ndarray | None] = dict.fromkeys(QUANTITIES)
+    for name in names:
+        v = getattr(modal, name)
+        if method == "mode_displacement":
+            h = v[:, keep] @ history.q[:n]
+        else:
+            h = static[name] @ case.histories - v[:, keep] @ c
+        if q_r is not None and name in ("moment", "shear"):    # the rigid pair's loads
+            h = h + v[:, :r] @ q_r
+        out[name] = h
+    return StationHistories(t=np.array(history.t, float), station=x, element=e, xi=xi,
+                            quantities=names, method=method, n_modes=n, **out)
+
+
+def _quantity_names(what: Sequence[str] | str) -> tuple[str, ...]:
+    names = (what,) if isinstance(what, str) else tuple(what)
+    if not names:
+        raise InputError("what", what, f"needs at least one of {QUANTITIES}")
+    for w in names:
+        if w not in QUANTITIES:
+            raise InputError("what", w, f"must be one of {QUANTITIES}")
+    return names
+
+
+def _check_history(system: ModalSystem, history: ModalHistory, n_steps: int) -> None:
+    """A history of the system's elastic modes, sampled as the case is."""
+    el = system.elastic
+    shape = (el.stop - el.start, n_steps)
+    for name in ("q", "qd", "qdd"):
+        if np.shape(getattr(history, name)) != shape:
+            raise InputError(f"history.{name}", np.shape(getattr(history, name)),
+                             f"must be {shape}: the system's elastic modes at the case's "
+                             "samples (integrate the case with integrate())")
+    if np.shape(history.zeta) != shape[:1] or np.shape(history.t) != shape[1:]:
+        raise InputError("history.zeta / history.t",
+                         (np.shape(history.zeta), np.shape(history.t)),
+                         f"must be ({shape[0]},) and ({n_steps},)")
+
+
+#: Misfit, relative to the largest static load, above which the static solutions
+#: re-solved by :func:`transient_at` are refused as not the system's: they are the same
+#: solve on the same mesh (bitwise equal when measured); a system carrying another
+#: model's or pattern's static loads misses by O(1).
+_STATIC_MATCH_TOL = 1e-9
+
+
+def _statics_at(system: ModalSystem, modal: StationValues, x: np.ndarray,
+                names: tuple[str, ...], side: str) -> dict[str, np.ndarray]:
+    """Pseudostatic fields of every pattern at ``x``, (k, n_patterns) per name, on the
+    left mean axes under a follower thrust (``- X_r beta``, as :func:`modal_system`)."""
+    md, model, asm = system.modes, system.model, system.assembled
+    _same_mesh(md.x, asm.mesh.x, "assembled model")
+    statics = _pattern_statics(model, md, asm, system.patterns, system.axial_acceleration,
+                               system.thrust_station, tuple(md.x.tolist()))
+    r = md.n_rigid if md.follower else 0
+    for k, (st, beta) in enumerate(statics):
+        for name, mine, rigid, held in (
+                ("static_moment", st.moment, md.moment, system.static_moment),
+                ("static_shear", st.shear, md.shear, system.static_shear)):
+            if held.shape[:2] != mine.shape or held.shape[2] != len(statics):
+                raise InputError(f"system.{name}", held.shape,
+                                 f"must be {mine.shape + (len(statics),)}: one per pattern "
+                                 "on the modes' mesh (build the system with modal_system)")
+            shifted = mine - rigid[:, :, :r] @ beta[:r]
+            size = np.abs(held[:, :, k]).max()
+            misfit = np.abs(shifted - held[:, :, k]).max()
+            if misfit > _STATIC_MATCH_TOL * size:
+                raise InputError(f"system.{name}", f"misfit {misfit / size:.2g} in pattern {k}",
+                                 "is not the static solution of the system's model and "
+                                 "patterns: build the system with modal_system")
+    values = [static_at(st, model, x, names, side, system.axial_acceleration,
+                        system.thrust_station) for st, _ in statics]
+    out = {}
+    for name in names:
+        rigid = getattr(modal, name)[:, :r]
+        columns = [getattr(v, name) - rigid @ beta[:r] for v, (_, beta) in zip(values, statics)]
+        out[name] = np.stack(columns, axis=1) if columns else np.zeros((x.size, 0))
+    return out
+
+
+def _check_method(method: str) -> None:
+    if method not in METHODS:
+        raise InputError("method", method, f"must be one of {METHODS}")
+
+
+def _mode_count(system: ModalSystem, n_modes: int | None) -> int:
+    """The elastic modes to sum: all solved when ``n_modes`` is None, else checked."""
+    el = system.elastic
+    n_avail = el.stop - el.start
+    try:
+        n = n_avail if n_modes is None else int(n_modes)
+    except (TypeError, ValueError, OverflowError):  # None is all; NaN, text: refused
+        raise InputError("n_modes", n_modes, "must be a whole number of elastic modes"
+                         ) from None
+    if n_modes is not None and n != n_modes:
+        raise InputError("n_modes", n_modes, "must be a whole number of elastic modes")
+    if not 0 <= n <= n_avail:
+        raise InputError("n_modes", n_modes, f"must lie in [0, {n_avail}] elastic modes")
+    return n
 
 
 def held_history(system: ModalSystem, case: LoadCase, history: ModalHistory) -> HeldHistory:
@@ -520,13 +801,10 @@ def load_maps(system: ModalSystem, n_modes: int | None = None,
     :func:`held_history` (``[q, q']``; ``[q_r, q_e, q_r', q_e']`` for follower modes)
     and the load histories, with the first ``n_modes`` elastic modes (all by default);
     see "Peaks between samples" in the module docstring."""
-    if method not in METHODS:
-        raise InputError("method", method, f"must be one of {METHODS}")
+    _check_method(method)
     md, el = system.modes, system.elastic
     n_el = el.stop - el.start
-    n = n_el if n_modes is None else int(n_modes)
-    if not 0 <= n <= n_el:
-        raise InputError("n_modes", n_modes, f"must lie in [0, {n_el}] elastic modes")
+    n = _mode_count(system, n_modes)
     keep = np.arange(n_el) < n
     w2 = system.modes.omega[el] ** 2
     r = md.n_rigid if md.follower else 0  # follower: state [q_r, q_e, q_r', q_e']
@@ -543,7 +821,6 @@ def load_maps(system: ModalSystem, n_modes: int | None = None,
         else:
             out.append(OutputMap(C, static - kept @ (system.modal_force[el] / w2[:, None])))
     return out[0], out[1]
-
 
 
 def acceleration_terms(system: ModalSystem, history: ModalHistory,

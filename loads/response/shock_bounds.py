@@ -69,6 +69,7 @@ from beams.assembly import assemble_model
 from beams.model import StickModel
 from beams.modes import Modes
 from fem import participation, solve_modal
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from loads.environment.ground_shock import GroundRecord
 from loads.options import ShockOptions
@@ -92,6 +93,13 @@ class Combination:
     srss: np.ndarray
     nrl: np.ndarray
     cqc: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     def method(self, name: str) -> np.ndarray:
         if name not in METHODS:
@@ -127,6 +135,13 @@ class ShockBounds:
     deflection: Combination
     moment: Combination
 
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
+
 
 @dataclass(frozen=True)
 class ExactPeaks:
@@ -144,6 +159,13 @@ class ExactPeaks:
     moment: np.ndarray
     time_of_moment: np.ndarray
     sample_rate: float
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
 
 def base_participation(model: StickModel, modes: Modes,

@@ -121,6 +121,7 @@ from matplotlib.figure import Figure
 from scipy import signal as sps
 
 from fem import checks
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from fem.export import to_frame, write_table_csv
 from fem.transient import ModalTransient, uniform_step
@@ -178,6 +179,13 @@ class ShockSpectrum:
     primary_negative: np.ndarray
     residual_positive: np.ndarray
     residual_negative: np.ndarray
+
+    def __post_init__(self) -> None:
+        read_only(self)  # its arrays as read-only views
+
+    __repr__ = summary_repr  # one line, not the arrays
+    __eq__ = dataclass_eq  # by value (the generated == raises on arrays)
+    __hash__ = None  # type: ignore[assignment]  # holds arrays
 
     @property
     def Q(self) -> float:

@@ -32,6 +32,7 @@ from beams.matrices import ModelMatrices, model_matrices
 from beams.modes import Modes
 from beams.slosh import cylindrical_tank_slosh
 from fem import checks
+from fem.compare import summary_repr
 from fem.errors import InputError
 from loads.options import Config, ModesOptions
 
@@ -74,6 +75,8 @@ class Configuration:
     thrust_station: float
     mass: float
     slosh_frequency: dict[str, float] = field(default_factory=dict)
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def modes(self, n: int = ModesOptions().n_modes, stations=(), kinds=None) -> Modes:
         """The rigid-body modes (first, not counted: two in flight, none on the launcher)

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fem.compare import summary_repr
 from fem.errors import InputError
 from loads.vehicle import Vehicle
 from spring_mass.chain import Chain
@@ -48,6 +49,8 @@ class LongitudinalModel:
     chain: Chain
     calibration: DashpotCalibration | ModalDampingCalibration | None
     thrust: ThrustCurve
+
+    __repr__ = summary_repr  # one line, not the arrays
 
 
 def longitudinal_model(vehicle: Vehicle, damped: bool = True) -> LongitudinalModel:

@@ -23,6 +23,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from fem import checks
+from fem.compare import frozen, read_only, summary_repr
 from fem.errors import MISSING, InputError
 from fem.memo import memoized
 from loads.design.spec import Allowables, DesignSpec
@@ -63,6 +64,8 @@ class StationTable:
     diameter: np.ndarray
     notes: tuple[str, ...] = ()
 
+    __repr__ = summary_repr  # one line, not the arrays
+
     def __post_init__(self) -> None:
         x = checks.finite_array("stations", self.stations)
         if x.ndim != 1 or x.size < 2:
@@ -88,12 +91,12 @@ class StationTable:
                                  "must be > 0" if low == "positive" else "must be >= 0")
             arrays[name] = a
         for name, a in arrays.items():
-            a.setflags(write=False)
-            object.__setattr__(self, name, a)
+            object.__setattr__(self, name, frozen(a))  # a view: the caller's keeps its flags
         notes = tuple(self.notes) if self.notes else ("",) * n
         if len(notes) != n or not all(isinstance(s, str) for s in notes):
             raise InputError("notes", self.notes, f"needs one text per bay ({n} bays)")
         object.__setattr__(self, "notes", notes)
+        read_only(self)  # its arrays as read-only views
 
     @property
     def n_bays(self) -> int:
@@ -597,6 +600,8 @@ class Vehicle:
     # Configurations already built (see StickModel.memoized): a campaign's cases of one
     # vehicle share their stick models and so the modes solved on them; never pickled.
     _memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    __repr__ = summary_repr  # one line, not the arrays
 
     def __getstate__(self) -> dict:
         return self.__dict__ | {"_memo": {}}

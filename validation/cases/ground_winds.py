@@ -120,7 +120,7 @@ def gust_table() -> tuple[list[list[str]], Check]:
     v = default_vehicle()
     cond = v.flight_condition()
     cfg = v.configuration("flight", cond.time)
-    modes = cfg.modes(10)
+    modes = cfg.modes(8)  # 8 elastic modes and the rigid pair
     rows = [["gust PSD", "nose-to-tail lag", "max rms moment (kN m)", "at x (m)",
              "rms moment at x = 18 m (kN m)"]]
     out = None
