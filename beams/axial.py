@@ -143,6 +143,21 @@ def axial_condition(model: StickModel, asm: Assembled, a: float,
                                                         n_rigid))
 
 
+def loaded_stiffness(model: StickModel, asm: Assembled, a: float,
+                     thrust_station: float | None, n_rigid: int
+                     ) -> tuple[sparse.csr_array, np.ndarray, AxialState | None]:
+    """The stiffness a solution of ``model`` under axial acceleration ``a`` uses: the
+    structure's with the supports' ground springs, plus the axial load's (non-symmetric
+    under a follower thrust); the element stiffnesses that recover its section loads;
+    and the axial state (None at ``a = 0``). One place for modes, statics and transients,
+    so that all three solve the same structure."""
+    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
+    if a == 0.0:
+        return K, asm.k_element, None
+    axial = axial_condition(model, asm, a, thrust_station, n_rigid)
+    return K + axial.stiffness, asm.k_element + axial.k_element, axial
+
+
 def _axial_condition(model: StickModel, asm: Assembled, a: float,
                      thrust_station: float | None, n_rigid: int) -> AxialState:
     rhoA = asm.rhoA  # line masses included

@@ -10,7 +10,7 @@ import numpy as np
 from beams.attachments import Clamp, GroundSpring, Joint, LineMass, PointMass, SloshMass
 from beams.mesh import MERGE_TOL, station_key
 from fem.checks import finite, integer, number, positive, real_array
-from fem.compare import dataclass_eq, frozen, read_only
+from fem.compare import dataclass_eq, read_only
 from fem.errors import InputError
 from fem.memo import memoized
 
@@ -36,7 +36,7 @@ def _bay_array(name: str, values, n_bays: int, *, allow_zero: bool = False,
     if np.any(bad):
         i = int(np.flatnonzero(bad)[0])
         raise InputError(f"{name}[{i}]", arr[i], "must be >= 0" if allow_zero else "must be > 0")
-    return frozen(arr)  # a view: the caller's array keeps its flags
+    return arr
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,6 @@ class StickModel:
             what = "duplicate" if steps[i] == 0 else "unsorted"
             raise InputError(f"stations[{i + 1}]", x[i + 1],
                              f"{what}: stations must be strictly increasing (previous {x[i]})")
-        x = frozen(x)
         n = x.size - 1
         object.__setattr__(self, "stations", x)
         object.__setattr__(self, "EI", _bay_array("EI", self.EI, n))

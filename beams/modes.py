@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from beams import correlation, sampling
 from beams.assembly import Assembled, assemble_model
-from beams.axial import AxialState, axial_condition
+from beams.axial import AxialState, loaded_stiffness
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, section_loads
 from beams.model import check_station
 from fem import DofMap, effective_mass, eigensolve, surviving_rigid_modes
@@ -408,11 +408,7 @@ def solve_modes(
     if r + n > free.size:
         raise InputError("n", n, f"the model has only {free.size - r} elastic modes "
                                  f"({free.size} free DOFs, {r} rigid-body modes)")
-    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
-    axial = None
-    if a != 0.0:
-        axial = axial_condition(model, asm, a, thrust_station, r)
-        K = K + axial.stiffness
+    K, _, axial = loaded_stiffness(model, asm, a, thrust_station, r)
     Kf, Mf = K[free][:, free], asm.mass[free][:, free]
     symmetric = not (axial is not None and axial.follower)
     slosh_names = tuple(sl.name for sl in model.slosh)

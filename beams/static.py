@@ -10,7 +10,7 @@ import numpy as np
 
 from beams import sampling
 from beams.assembly import assemble_model
-from beams.axial import axial_condition
+from beams.axial import loaded_stiffness
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
 from beams.loading import checked, load_vectors
 from beams.model import check_station
@@ -100,12 +100,7 @@ class _Operator:
 
 def _operator(model: StickModel, asm, a: float, thrust_station: float | None) -> _Operator:
     rigid = surviving_rigid_modes(asm.rigid_body, asm.supports)
-    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
-    k_el = asm.k_element
-    if a != 0.0:
-        axial = axial_condition(model, asm, a, thrust_station, rigid.shape[1])
-        K = K + axial.stiffness
-        k_el = k_el + axial.k_element
+    K, k_el, _ = loaded_stiffness(model, asm, a, thrust_station, rigid.shape[1])
     free = asm.supports.free_dofs(asm.n_dof)
     M = asm.mass
     return _Operator(rigid, k_el, free,

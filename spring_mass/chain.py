@@ -26,7 +26,7 @@ import numpy as np
 from scipy import sparse
 
 from fem import ElementTable, Supports, assemble, eigensolve, static_solve
-from fem.compare import dataclass_eq, frozen, read_only, summary_repr
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 
 _UNIT = np.array([[1.0, -1.0], [-1.0, 1.0]])
@@ -86,7 +86,7 @@ class ModalDamping:
             if not np.all(np.isfinite(a)):
                 raise InputError(f"modal damping {label}", "non-finite entries",
                                  "must be finite")
-            object.__setattr__(self, label, frozen(a))
+            object.__setattr__(self, label, a)
         n = self.zeta_launcher.size
         for label in ("launcher", "free"):
             C = getattr(self, label)
@@ -178,7 +178,6 @@ class Chain:
         if self.modal_damping is not None and self.modal_damping.zeta_launcher.size != n:
             raise InputError("modal_damping", self.modal_damping.launcher.shape,
                              f"must be ({n}, {n}) matrices, one row per node")
-        m, x = frozen(m), frozen(x)  # views: the caller's arrays keep their flags
         object.__setattr__(self, "mass", m)
         object.__setattr__(self, "station", x)
         check_connected(self)

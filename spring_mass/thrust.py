@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fem.compare import dataclass_eq, frozen, read_only, summary_repr
+from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError
 
 
@@ -48,7 +48,6 @@ class ThrustCurve:
                              f"must be 0 when the table starts after t = 0 (at {t[0]} s): the "
                              "thrust is zero before the table, and a jump cannot be linear "
                              "between samples; start the table with a zero point")
-        t, f = frozen(t), frozen(f)  # views: the caller's arrays keep their flags
         object.__setattr__(self, "time", t)
         object.__setattr__(self, "thrust", f)
         read_only(self)  # its arrays as read-only views

@@ -113,18 +113,24 @@ def vehicle_in_units(toml, folder, system):
 PACKAGES = ("fem", "beams", "spring_mass", "loads")
 
 
+def package_modules(packages=PACKAGES) -> list[str]:
+    """The names of every module of the packages, for the tests that sweep the API."""
+    import importlib
+    import pkgutil
+
+    names = []
+    for pkg in packages:
+        mod = importlib.import_module(pkg)
+        names += [pkg] + [m.name for m in pkgutil.walk_packages(mod.__path__, pkg + ".")]
+    return names
+
+
 def public_classes(packages=PACKAGES) -> list:
     """Every public class defined in the packages' modules (not those they import), for
     the tests that sweep the API (type hints, frames, reprs and equality)."""
     import importlib
     import inspect
-    import pkgutil
 
-    out = []
-    for pkg in packages:
-        mod = importlib.import_module(pkg)
-        for name in [pkg] + [m.name for m in pkgutil.walk_packages(mod.__path__, pkg + ".")]:
-            for attr, obj in vars(importlib.import_module(name)).items():
-                if inspect.isclass(obj) and obj.__module__ == name and attr[0] != "_":
-                    out.append(obj)
-    return out
+    return [obj for name in package_modules(packages)
+            for attr, obj in vars(importlib.import_module(name)).items()
+            if inspect.isclass(obj) and obj.__module__ == name and attr[0] != "_"]

@@ -4,21 +4,12 @@ exist only under ``TYPE_CHECKING``."""
 
 import importlib
 import inspect
-import pkgutil
 import typing
 from pathlib import Path
 
 import pytest
 
-PACKAGES = ("fem", "beams", "spring_mass", "loads")
-
-
-def _modules() -> list[str]:
-    names = []
-    for pkg in PACKAGES:
-        mod = importlib.import_module(pkg)
-        names += [pkg] + [m.name for m in pkgutil.walk_packages(mod.__path__, pkg + ".")]
-    return names
+from tests.conftest import PACKAGES, package_modules
 
 
 def _public(module_name: str) -> list[tuple[str, object]]:
@@ -38,7 +29,7 @@ def _public(module_name: str) -> list[tuple[str, object]]:
     return out
 
 
-@pytest.mark.parametrize("module_name", _modules())
+@pytest.mark.parametrize("module_name", package_modules())
 def test_public_signatures_resolve(module_name):
     unresolved = []
     for name, obj in _public(module_name):

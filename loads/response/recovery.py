@@ -99,17 +99,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import sparse
 
 from beams.assembly import Assembled, assemble_model
-from beams.axial import axial_condition
+from beams.axial import loaded_stiffness
 from beams.conventions import MOMENT_CONVENTION, SHEAR_CONVENTION, node_section, section_loads
 from beams.loading import LateralLoads, checked, load_vectors
 from beams.model import StickModel
 from beams.modes import Modes
 from beams.sampling import QUANTITIES, StationValues, locate, modes_at, static_at
 from beams.static import StaticResponse
-from fem import newmark, solve_modal, surviving_rigid_modes
+from fem import newmark, solve_modal
 from fem.compare import dataclass_eq, read_only, summary_repr
 from fem.errors import InputError, ModelError
 from fem.peaks import (
@@ -245,7 +244,7 @@ def modal_system(model: StickModel, n_modes: int, patterns, axial_acceleration: 
     r = modes.n_rigid
     coupling = np.zeros((0, 0))
     if modes.follower:
-        K, _ = _stiffness(model, asm, float(axial_acceleration), thrust_station)
+        K, _, _ = loaded_stiffness(model, asm, float(axial_acceleration), thrust_station, r)
         # the diagonal and lower entries are round-off (zero in exact arithmetic: the
         # pair stays at zero frequency, translation drives nothing), dropped as
         # fem.eigen drops them for the left vectors
@@ -291,19 +290,6 @@ def _pattern_statics(model: StickModel, modes: Modes, asm: Assembled,
                 else np.zeros(r))
         out.append((st, beta))
     return out
-
-
-def _stiffness(model: StickModel, asm: Assembled, a: float, thrust_station: float | None
-               ) -> tuple[sparse.csr_array, np.ndarray]:
-    """The stiffness (supports and axial load included; non-symmetric under a follower
-    thrust) and the element stiffnesses for load recovery."""
-    K = asm.stiffness + asm.supports.ground_stiffness(asm.n_dof)
-    k_el = asm.k_element
-    if a != 0.0:
-        n_rigid = surviving_rigid_modes(asm.rigid_body, asm.supports).shape[1]
-        axial = axial_condition(model, asm, a, thrust_station, n_rigid)
-        K, k_el = K + axial.stiffness, k_el + axial.k_element
-    return sparse.csr_array(K), k_el
 
 
 # Y^T M X = I holds to ~1e-13 for solved modes (fem.eigen); left vectors that are
@@ -858,7 +844,8 @@ def direct(system: ModalSystem, case: LoadCase, zeta, x0=None, v0=None) -> Trans
     _same_mesh(md.x, asm.mesh.x, "assembled model")
     if md.follower:
         _check_follower(system)
-    K, k_el = _stiffness(model, asm, system.axial_acceleration, system.thrust_station)
+    K, k_el, _ = loaded_stiffness(model, asm, system.axial_acceleration,
+                                  system.thrust_station, md.n_rigid)
     el = system.elastic
     z = np.broadcast_to(np.asarray(zeta, float), (el.stop - el.start,))
     MX = asm.mass @ md.vectors[:, el]

@@ -23,7 +23,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from fem import checks
-from fem.compare import frozen, read_only, summary_repr
+from fem.compare import read_only, summary_repr
 from fem.errors import MISSING, InputError
 from fem.memo import memoized
 from loads.design.spec import Allowables, DesignSpec
@@ -91,7 +91,7 @@ class StationTable:
                                  "must be > 0" if low == "positive" else "must be >= 0")
             arrays[name] = a
         for name, a in arrays.items():
-            object.__setattr__(self, name, frozen(a))  # a view: the caller's keeps its flags
+            object.__setattr__(self, name, a)
         notes = tuple(self.notes) if self.notes else ("",) * n
         if len(notes) != n or not all(isinstance(s, str) for s in notes):
             raise InputError("notes", self.notes, f"needs one text per bay ({n} bays)")
